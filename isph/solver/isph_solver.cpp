@@ -538,11 +538,10 @@ void IsphSolver<dim>::assemble_pressure_equation(double dt) {
   std::vector<std::uint8_t> anchored(rows, 0);  // the row sees a known pressure (directly or via a wall)
 
   // Each thread assembles a contiguous block of rows into its own buffer; the blocks are then
-  // concatenated in order, so the matrix does not depend on the thread count.
-  std::vector<std::vector<int>> block_columns;
-  std::vector<std::vector<double>> block_values;
-  std::vector<std::vector<int>> block_lengths;
+  // copied in order into the CSR arrays, so the matrix does not depend on the thread count.
   std::vector<int> block_first;
+  matrix_.rows = rows;
+  matrix_.row_offsets.assign(rows + 1, 0);
 #pragma omp parallel if (rows >= static_cast<int>(parallel_threshold))
   {
 #pragma omp single
@@ -551,9 +550,7 @@ void IsphSolver<dim>::assemble_pressure_equation(double dt) {
 #ifdef _OPENMP
       threads = omp_get_num_threads();
 #endif
-      block_columns.resize(threads);
-      block_values.resize(threads);
-      block_lengths.resize(threads);
+      if (assembly_buffers_.size() < static_cast<std::size_t>(threads)) assembly_buffers_.resize(threads);
       block_first.resize(threads + 1);
       for (int t = 0; t <= threads; ++t) block_first[t] = static_cast<int>(static_cast<long>(rows) * t / threads);
     }
@@ -561,13 +558,17 @@ void IsphSolver<dim>::assemble_pressure_equation(double dt) {
 #ifdef _OPENMP
     thread = omp_get_thread_num();
 #endif
-    std::vector<int> slot(rows, -1);
-    std::vector<int> touched;
-    std::vector<double> value;
-    std::vector<std::pair<int, double>> entries;
-    auto &columns_out = block_columns[thread];
-    auto &values_out = block_values[thread];
-    auto &lengths_out = block_lengths[thread];
+    AssemblyBuffer &buffer = assembly_buffers_[thread];
+    std::vector<int> &slot = buffer.slot, &touched = buffer.touched;
+    std::vector<double> &value = buffer.value;
+    std::vector<std::pair<int, double>> &entries = buffer.entries;
+    if (slot.size() < static_cast<std::size_t>(rows)) slot.resize(rows, -1);  // entries are reset to −1 after each row
+    auto &columns_out = buffer.columns;
+    auto &values_out = buffer.values;
+    auto &lengths_out = buffer.lengths;
+    columns_out.clear();
+    values_out.clear();
+    lengths_out.clear();
     for (int row = block_first[thread]; row < block_first[thread + 1]; ++row) {
       const std::uint32_t i = particle_of_row_[row];
       touched.clear();
@@ -647,19 +648,19 @@ void IsphSolver<dim>::assemble_pressure_equation(double dt) {
       }
       lengths_out.push_back(static_cast<int>(entries.size()));
     }
-  }
-  matrix_.rows = rows;
-  matrix_.row_offsets.assign(rows + 1, 0);
-  matrix_.columns.clear();
-  matrix_.values.clear();
-  int row = 0;
-  for (std::size_t t = 0; t < block_columns.size(); ++t) {
-    for (int length : block_lengths[t]) {
-      matrix_.row_offsets[row + 1] = matrix_.row_offsets[row] + length;
-      ++row;
+    // Row offsets of this block, then (once every block knows where it starts) its entries.
+    for (int r = block_first[thread]; r < block_first[thread + 1]; ++r)
+      matrix_.row_offsets[r + 1] = lengths_out[r - block_first[thread]];
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int r = 0; r < rows; ++r) matrix_.row_offsets[r + 1] += matrix_.row_offsets[r];
+      matrix_.columns.resize(matrix_.row_offsets[rows]);
+      matrix_.values.resize(matrix_.row_offsets[rows]);
     }
-    matrix_.columns.insert(matrix_.columns.end(), block_columns[t].begin(), block_columns[t].end());
-    matrix_.values.insert(matrix_.values.end(), block_values[t].begin(), block_values[t].end());
+    const int start = matrix_.row_offsets[block_first[thread]];
+    std::copy(columns_out.begin(), columns_out.end(), matrix_.columns.begin() + start);
+    std::copy(values_out.begin(), values_out.end(), matrix_.values.begin() + start);
   }
   pin_floating_components(anchored);
 }

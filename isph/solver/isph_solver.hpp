@@ -177,6 +177,14 @@ class IsphSolver {
   std::vector<int> row_of_;
   std::vector<std::uint32_t> particle_of_row_;
   CsrMatrix matrix_;
+  /// Per-thread assembly buffers, kept between steps so that their memory is reused (fresh
+  /// allocations of this size cost page faults comparable to the assembly itself).
+  struct AssemblyBuffer {
+    std::vector<int> columns, lengths, slot, touched;
+    std::vector<double> values, value;
+    std::vector<std::pair<int, double>> entries;
+  };
+  std::vector<AssemblyBuffer> assembly_buffers_;
   std::vector<double> ppe_rhs_, ppe_solution_;
 };
 
