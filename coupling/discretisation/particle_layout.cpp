@@ -53,6 +53,30 @@ Box<2> bounding_box(const std::vector<Vec2> &points) { return Polygon(points).bo
 
 int layers_of(const Case &c, int given) { return given > 0 ? given : c.layers_for_support(); }
 
+/// The cell (dx, dy) of a lattice of whole rows and columns in a box of the given extent whose cell
+/// area is closest to d²: the particles there will carry V_0/n = d² (formulation §5.5), so the
+/// cell area, not its shape, decides how much water the zone holds (rounding rows and columns
+/// independently to the nearest whole number put 6.4 % too little water into a 0.2 m layer at
+/// d = 0.031 m: 6 rows of 0.033 m). Among row counts next to extent.y/d the one with the smallest
+/// area error wins, ties (within 1e-3) to the squarer cell.
+std::pair<double, double> fitted_cell(const Vec2 &extent, double d) {
+  const double rows_ideal = extent.y() / d;
+  double best_dx = 0, best_dy = 0, best_score = 1e300;
+  for (double rows = std::max(1.0, std::floor(rows_ideal) - 1); rows <= std::ceil(rows_ideal) + 1; ++rows) {
+    const double dy = extent.y() / rows;
+    const double dx = extent.x() / std::max(1.0, std::round(extent.x() * dy / (d * d)));
+    const double area_error = std::abs(dx * dy / (d * d) - 1.0), shape = std::abs(std::log(dy / dx));
+    if (shape > std::log(1.5)) continue;  // keep the cell within 3:2 of square
+    const double score = std::round(area_error * 1e3) + 1e-3 * shape;
+    if (score < best_score) best_score = score, best_dx = dx, best_dy = dy;
+  }
+  if (best_score == 1e300) {  // a zone thinner than a cell: one row at the nominal column spacing
+    best_dy = extent.y() / std::max(1.0, std::round(rows_ideal));
+    best_dx = extent.x() / std::max(1.0, std::round(extent.x() / d));
+  }
+  return {best_dx, best_dy};
+}
+
 class LayoutBuilder {
  public:
   explicit LayoutBuilder(const Case &c) : c_(c), solid_(c) {}
@@ -103,18 +127,16 @@ class LayoutBuilder {
       accept(p);
       add(p, ParticleKind::fluid, -1, d0, 0);
     });
-    // Inside a porous zone the lattice is fitted to the water's extent there (whole rows and
+    // Inside a porous zone the lattice is fitted to the water's extent there: whole rows and
     // columns between its bounding lines, so the particles meet walls and the periodic seam at
-    // the right distance); the cell stays within a few per cent of square.
+    // the right distance.
     for (const Region &zone : c_.regions) {
       if (zone.kind != RegionKind::porous) continue;
       const std::optional<Box<2>> box = region.polygon.overlap_bounding_box(zone.polygon);
       if (!box) continue;
       const double n = c_.materials[zone.material].porosity;
       const double d = c_.isph.volume_variation ? d0 * std::pow(n, -1.0 / c_.dimension) : d0;
-      const Vec2 extent = box->extent();
-      const double dx = extent.x() / std::max(1.0, std::round(extent.x() / d));
-      const double dy = extent.y() / std::max(1.0, std::round(extent.y() / d));
+      const auto [dx, dy] = fitted_cell(box->extent(), d);
       for (double y = box->min.y() + 0.5 * dy; y < box->max.y(); y += dy)
         for (double x = box->min.x() + 0.5 * dx; x < box->max.x(); x += dx) {
           const Vec2 p(x, y);

@@ -76,6 +76,10 @@ TEST(ParticleLayout, FluidInsideAPorousZoneHasTheLargerVolume) {
     }
   EXPECT_GT(inside, 0u);
   EXPECT_NEAR(sum_if(l, ParticleKind::fluid, 0), 1.0 * 0.2, 1e-12);
+  // What the zone holds once the solver gives each particle V_0/n: its count × d_0²/n is the
+  // water in the layer, n × 0.2 m², to the whole-rows-and-columns fit (1 %; rounding rows and
+  // columns each to the nearest whole number gave −6.4 %, 192 particles instead of 205).
+  EXPECT_NEAR(inside * dp * dp, 0.2, 0.01 * 0.2);
   EXPECT_NEAR(left, 1.0 - right, 1e-12);  // symmetric: the same gap at both walls
   EXPECT_NEAR(sum_if(l, ParticleKind::fluid, -1), 1.0 * 0.3, 2 * (1.0 + 0.3) * d0);
 }
