@@ -272,6 +272,12 @@ class CaseReader {
     i.schemes.ECS = schemes.get("ECS").boolean();
     i.schemes.GC = schemes.get("GC").boolean();
     i.schemes.DS = schemes.get("DS").boolean();
+    {
+      const Field relaxation = schemes.get("density_relaxation");
+      i.schemes.density_relaxation = relaxation.nonnegative();
+      if (i.schemes.density_relaxation > 0.1)
+        relaxation.fail("expected a relaxation coefficient in [0, 0.1] (0.05 already blows up the filling case), found " + relaxation.found());
+    }
     const std::string hl = s.get("hl_normalisation").choice({"continuum", "lattice", "mps"});
     i.hl_normalisation = hl == "continuum" ? HlNormalisation::continuum
                          : hl == "lattice" ? HlNormalisation::lattice

@@ -66,7 +66,7 @@ std::pair<double, double> fitted_cell(const Vec2 &extent, double d) {
     const double dy = extent.y() / rows;
     const double dx = extent.x() / std::max(1.0, std::round(extent.x() * dy / (d * d)));
     const double area_error = std::abs(dx * dy / (d * d) - 1.0), shape = std::abs(std::log(dy / dx));
-    if (shape > std::log(1.5)) continue;  // keep the cell within 3:2 of square
+    if (shape > std::log(1.15)) continue;  // keep the cell within 15 % of square
     const double score = std::round(area_error * 1e3) + 1e-3 * shape;
     if (score < best_score) best_score = score, best_dx = dx, best_dy = dy;
   }

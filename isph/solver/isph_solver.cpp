@@ -662,14 +662,14 @@ void IsphSolver<dim>::assemble_pressure_equation(double dt) {
     std::copy(columns_out.begin(), columns_out.end(), matrix_.columns.begin() + start);
     std::copy(values_out.begin(), values_out.end(), matrix_.values.begin() + start);
   }
-  pin_floating_components(anchored);
+  pin_floating_components(anchored, dt);
 }
 
 // A group of interior particles that never sees a known pressure — the whole fluid of a closed or
 // periodic box, or a pocket the surface detection missed — has a pure-Neumann block: singular.
 // Each such group gets its pressure level fixed at its first particle (p = 0 there, identity row).
 template <int dim>
-void IsphSolver<dim>::pin_floating_components(const std::vector<std::uint8_t> &anchored) {
+void IsphSolver<dim>::pin_floating_components(const std::vector<std::uint8_t> &anchored, double dt) {
   const int rows = matrix_.rows;
   std::vector<std::uint8_t> reached(anchored);
   std::vector<int> queue;
@@ -691,6 +691,12 @@ void IsphSolver<dim>::pin_floating_components(const std::vector<std::uint8_t> &a
     }
   };
   flood();
+  // Rows no known pressure reaches form closed bodies of water: no density relaxation there.
+  for (int r = 0; r < rows; ++r)
+    if (!reached[r]) {
+      const std::uint32_t i = particle_of_row_[r];
+      if (i < relaxation_.size()) ppe_rhs_[r] += particles_.volume[i] * (rho0_ / dt) * relaxation_[i];
+    }
   for (int r = 0; r < rows; ++r) {
     if (reached[r]) continue;
     for (int k = matrix_.row_offsets[r]; k < matrix_.row_offsets[r + 1]; ++k)
@@ -887,6 +893,23 @@ StepReport IsphSolver<dim>::advance() {
   if (case_.isph.schemes.ECS)
     for (std::size_t i = 0; i < particles_.size(); ++i)
       if (is_fluid(i)) rhs_[i] += error_compensating_source(epsilon_old_[i], divergence_old_[i]);
+  // Density-invariance relaxation (Asai et al. 2012) [derived for porous media]: ECS is dynamic —
+  // it vanishes once the particles stop — so a volume error left by the flow is never removed.
+  // Water entering a porous zone must expand to V_0/φ within the few steps it takes to cross the
+  // 2h band, and the rate source (1/φ)Dφ/Dt does that with a first-order time error: after a
+  // filling the layer stood 7 % compressed (Γ/Γ_lat = 1.07) and the level 0.6 d_0 low. The static
+  // term −γ ε/Δt relaxes ε over ~1/γ steps; only at particles whose full support measures ε
+  // (λ_min ≥ 0.9, as in fluid_volume_by_density). A body of water without a free surface cannot
+  // change its volume, so there the term is dropped (pin_floating_components): a uniform ε (the
+  // kernel sum of a slightly non-square lattice) would otherwise be an incompatible source.
+  const double gamma = case_.isph.schemes.density_relaxation;
+  relaxation_.assign(particles_.size(), 0.0);
+  if (gamma > 0.0)
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      if (is_fluid(i) && surface_[i] == SurfaceState::interior && lambda_min_[i] >= 0.9) {
+        relaxation_[i] = -gamma * epsilon_old_[i] / dt;
+        rhs_[i] += relaxation_[i];
+      }
   report.t_pairs += seconds_since(t);
 
   solve_pressure(dt, report);

@@ -110,7 +110,7 @@ class IsphSolver {
   void detect_free_surface();
   bool scan_region_is_empty(std::size_t i) const;
   void assemble_pressure_equation(double dt);
-  void pin_floating_components(const std::vector<std::uint8_t> &anchored);
+  void pin_floating_components(const std::vector<std::uint8_t> &anchored, double dt);
   void solve_pressure(double dt, StepReport &report);
   void correct(double dt);
   void stabilise(double dt);
@@ -186,6 +186,7 @@ class IsphSolver {
   };
   std::vector<AssemblyBuffer> assembly_buffers_;
   std::vector<double> ppe_rhs_, ppe_solution_;
+  std::vector<double> relaxation_;  ///< the density-relaxation part of each particle's PPE source
 };
 
 }  // namespace isph

@@ -84,7 +84,7 @@ TEST(Schema, PatternsResolve) {
   EXPECT_EQ(child_pattern("materials.<name>", "porosity"), "materials.<name>.porosity");
   EXPECT_EQ(child_pattern("isph", "nonsense"), "");
   EXPECT_NE(find_key("isph.schemes.HL"), nullptr);
-  EXPECT_THAT(schema_children("isph.schemes"), testing::UnorderedElementsAre("HS", "HL", "ECS", "GC", "DS"));
+  EXPECT_THAT(schema_children("isph.schemes"), testing::UnorderedElementsAre("HS", "HL", "ECS", "GC", "DS", "density_relaxation"));
 }
 
 }  // namespace

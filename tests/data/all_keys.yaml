@@ -68,7 +68,7 @@ isph:
   probe_interval: 0.01
   volume_variation: true
   viscous_form: plain
-  schemes: {HS: true, HL: true, ECS: true, GC: true, DS: false}
+  schemes: {HS: true, HL: true, ECS: true, GC: true, DS: false, density_relaxation: 0.02}
   hl_normalisation: lattice
   gc_min_eigenvalue: 0.25
   ds: {alpha: 0.8, relaxation: 0.5}
