@@ -274,6 +274,7 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
     std::uint64_t k = ex_offsets_[b];
     double total = 0.0;
     Vec<dim> offset = Vec<dim>::Zero(), u_extrapolated = Vec<dim>::Zero(), u_kin = Vec<dim>::Zero();
+    Vec<dim> drag = Vec<dim>::Zero();  // Σ w a_drag,f: the drag acceleration of the fluid seen by b
     for (const std::uint32_t *q = neighbours_.begin(b); q != neighbours_.end(b); ++q) {
       const std::uint32_t f = *q;
       if (!is_fluid(f)) continue;
@@ -287,6 +288,7 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
       offset -= w * r;  // Σ w (x_b − x_f)
       u_extrapolated += w * u_source[f];
       u_kin += w * u_kinematic[f];
+      if (f < particles_.resistance.size()) drag += w * particles_.resistance[f];
     }
     const Vec<dim> u_wall = particles_.kind[b] == ParticleKind::buffer ? particles_.velocity[b] : Vec<dim>::Zero();
     if (total <= 0.0) {
@@ -298,7 +300,14 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
     offset /= total;
     u_extrapolated /= total;
     u_kin /= total;
-    ex_hydrostatic_[b] = rho0_ * gravity_.dot(offset);  // static walls: a_b = 0
+    drag /= total;
+    // Static walls (a_b = 0): the pressure gradient the fluid's momentum equation implies at the wall,
+    // ρ_0 (g + a_drag), as in the PPE's consistency correction and the surface pressures. With g
+    // alone the wall shows a porous medium at rest a gradient ρ_0 g while its fluid, whose predicted
+    // velocity the point-implicit drag has cut by 1/(1 + Δt c_1), settles at ρ_0 g/(1 + Δt c_1):
+    // an O(Δt c_1) mismatch at every wall particle next to porous fluid (in seepage flow the drag
+    // part of the gradient is the whole flow-driving head gradient).
+    ex_hydrostatic_[b] = rho0_ * (gravity_ + drag).dot(offset);
     const Vec<dim> &n_b = particles_.wall_normal[b];
     u_boundary_source_[b] = u_extrapolated - (u_kin - u_wall).dot(n_b) * n_b;
     if (with_ghosts) {
