@@ -342,16 +342,38 @@ void IsphSolver<dim>::shepard_and_gc() {
     Tensor<dim> B = Tensor<dim>::Zero();
     Vec<dim> inward = Vec<dim>::Zero();
     int count = 0;
+    double nearest_wall = std::numeric_limits<double>::infinity();
+    std::uint32_t wall = 0;
     for_each_pair(i, neighbours_, grid_, x, kernel_.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
       if (particles_.kind[j] == ParticleKind::skeleton) return;
       ++count;
       gamma += V[j] * kernel_.W(d);
       B += gc_term<dim>(V[j], kernel_.F_over_r(d), r);
-      // A wall counts for the surface normal only along its own normal (as a mirror would): dry wall
-      // above a contact line must not tilt the normal of the water surface against it.
-      const Vec<dim> pull = V[j] * kernel_.F_over_r(d) * r;
-      inward += is_fluid(j) ? pull : Vec<dim>(pull.dot(particles_.wall_normal[j]) * particles_.wall_normal[j]);
+      if (is_fluid(j))
+        inward += V[j] * kernel_.F_over_r(d) * r;
+      else if (is_boundary(j) && d < nearest_wall && particles_.wall_normal[j].squaredNorm() > 0.0)
+        nearest_wall = d, wall = j;
     });
+    // The wall acts on the surface normal as a mirror [derived]: the fluid's pull plus that of its
+    // mirror image across the nearest wall surface (x_s = x_b + ½ V_b^(1/D) n_b). Wall particles
+    // themselves do not pull: above a contact line they are dry, and counting them (even along the
+    // wall normal only) tilted the normal of the corner particle by 25° away from the wall, lowered
+    // its offset Dirichlet pressure by 10 % and lifted it along the wall, launching the standing
+    // waves that made max |u| ≈ 4e-3 m/s in still water at h/d_0 = 1.874.
+    if (std::isfinite(nearest_wall)) {
+      const Vec<dim> &n_w = particles_.wall_normal[wall];
+      const double half = 0.5 * (dim == 2 ? std::sqrt(V[wall]) : std::cbrt(V[wall]));
+      const Vec<dim> surface = x[wall] + half * n_w;
+      auto add_image = [&](std::uint32_t j) {
+        const Vec<dim> xj = x[i] + grid_.displacement(x[i], x[j]);  // j's minimum image next to i
+        const Vec<dim> r = xj + 2.0 * (surface - xj).dot(n_w) * n_w - x[i];  // to j's mirror image
+        const double d = r.norm();
+        if (d < kernel_.support()) inward += V[j] * kernel_.F_over_r(d) * r;
+      };
+      add_image(static_cast<std::uint32_t>(i));
+      for (const std::uint32_t *q = neighbours_.begin(i); q != neighbours_.end(i); ++q)
+        if (is_fluid(*q)) add_image(*q);
+    }
     shepard_[i] = gamma;
     neighbour_count_[i] = count;
     lambda_min_[i] = smallest_eigenvalue<dim>(B);
