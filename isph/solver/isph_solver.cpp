@@ -274,6 +274,7 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
     std::uint64_t k = ex_offsets_[b];
     double total = 0.0;
     Vec<dim> offset = Vec<dim>::Zero(), u_extrapolated = Vec<dim>::Zero(), u_kin = Vec<dim>::Zero();
+    Vec<dim> drag = Vec<dim>::Zero();  // Σ w a_drag,f: the drag acceleration of the fluid seen by b
     for (const std::uint32_t *q = neighbours_.begin(b); q != neighbours_.end(b); ++q) {
       const std::uint32_t f = *q;
       if (!is_fluid(f)) continue;
@@ -287,6 +288,7 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
       offset -= w * r;  // Σ w (x_b − x_f)
       u_extrapolated += w * u_source[f];
       u_kin += w * u_kinematic[f];
+      if (f < particles_.resistance.size()) drag += w * particles_.resistance[f];
     }
     const Vec<dim> u_wall = particles_.kind[b] == ParticleKind::buffer ? particles_.velocity[b] : Vec<dim>::Zero();
     if (total <= 0.0) {
@@ -298,7 +300,14 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
     offset /= total;
     u_extrapolated /= total;
     u_kin /= total;
-    ex_hydrostatic_[b] = rho0_ * gravity_.dot(offset);  // static walls: a_b = 0
+    drag /= total;
+    // Static walls (a_b = 0): the pressure gradient the fluid's momentum equation implies at the wall,
+    // ρ_0 (g + a_drag), as in the PPE's consistency correction and the surface pressures. With g
+    // alone the wall shows a porous medium at rest a gradient ρ_0 g while its fluid, whose predicted
+    // velocity the point-implicit drag has cut by 1/(1 + Δt c_1), settles at ρ_0 g/(1 + Δt c_1):
+    // an O(Δt c_1) mismatch at every wall particle next to porous fluid (in seepage flow the drag
+    // part of the gradient is the whole flow-driving head gradient).
+    ex_hydrostatic_[b] = rho0_ * (gravity_ + drag).dot(offset);
     const Vec<dim> &n_b = particles_.wall_normal[b];
     u_boundary_source_[b] = u_extrapolated - (u_kin - u_wall).dot(n_b) * n_b;
     if (with_ghosts) {
@@ -333,16 +342,38 @@ void IsphSolver<dim>::shepard_and_gc() {
     Tensor<dim> B = Tensor<dim>::Zero();
     Vec<dim> inward = Vec<dim>::Zero();
     int count = 0;
+    double nearest_wall = std::numeric_limits<double>::infinity();
+    std::uint32_t wall = 0;
     for_each_pair(i, neighbours_, grid_, x, kernel_.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
       if (particles_.kind[j] == ParticleKind::skeleton) return;
       ++count;
       gamma += V[j] * kernel_.W(d);
       B += gc_term<dim>(V[j], kernel_.F_over_r(d), r);
-      // A wall counts for the surface normal only along its own normal (as a mirror would): dry wall
-      // above a contact line must not tilt the normal of the water surface against it.
-      const Vec<dim> pull = V[j] * kernel_.F_over_r(d) * r;
-      inward += is_fluid(j) ? pull : Vec<dim>(pull.dot(particles_.wall_normal[j]) * particles_.wall_normal[j]);
+      if (is_fluid(j))
+        inward += V[j] * kernel_.F_over_r(d) * r;
+      else if (is_boundary(j) && d < nearest_wall && particles_.wall_normal[j].squaredNorm() > 0.0)
+        nearest_wall = d, wall = j;
     });
+    // The wall acts on the surface normal as a mirror [derived]: the fluid's pull plus that of its
+    // mirror image across the nearest wall surface (x_s = x_b + ½ V_b^(1/D) n_b). Wall particles
+    // themselves do not pull: above a contact line they are dry, and counting them (even along the
+    // wall normal only) tilted the normal of the corner particle by 25° away from the wall, lowered
+    // its offset Dirichlet pressure by 10 % and lifted it along the wall, launching the standing
+    // waves that made max |u| ≈ 4e-3 m/s in still water at h/d_0 = 1.874.
+    if (std::isfinite(nearest_wall)) {
+      const Vec<dim> &n_w = particles_.wall_normal[wall];
+      const double half = 0.5 * (dim == 2 ? std::sqrt(V[wall]) : std::cbrt(V[wall]));
+      const Vec<dim> surface = x[wall] + half * n_w;
+      auto add_image = [&](std::uint32_t j) {
+        const Vec<dim> xj = x[i] + grid_.displacement(x[i], x[j]);  // j's minimum image next to i
+        const Vec<dim> r = xj + 2.0 * (surface - xj).dot(n_w) * n_w - x[i];  // to j's mirror image
+        const double d = r.norm();
+        if (d < kernel_.support()) inward += V[j] * kernel_.F_over_r(d) * r;
+      };
+      add_image(static_cast<std::uint32_t>(i));
+      for (const std::uint32_t *q = neighbours_.begin(i); q != neighbours_.end(i); ++q)
+        if (is_fluid(*q)) add_image(*q);
+    }
     shepard_[i] = gamma;
     neighbour_count_[i] = count;
     lambda_min_[i] = smallest_eigenvalue<dim>(B);
