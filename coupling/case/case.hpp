@@ -75,7 +75,7 @@ struct GaugeStation {
 
 struct Schemes {
   bool HS = true, HL = true, ECS = true, GC = true, DS = true;
-  double density_relaxation = 0.01;  ///< γ of −γ ε/Δt in the PPE source (Asai et al. 2012)
+  double density_relaxation = 0.0;  ///< γ of −γ ε/Δt in the PPE source (Asai et al. 2012)
 };
 
 struct PpeSettings {

@@ -67,7 +67,7 @@ const std::vector<KeySpec> &case_schema() {
     {"isph.schemes.ECS", "boolean", "-", "true", "error-compensating source (false: none)"},
     {"isph.schemes.GC", "boolean", "-", "true", "gradient correction (false: uncorrected gradient)"},
     {"isph.schemes.DS", "boolean", "-", "true", "dynamic stabilisation (false: none)"},
-    {"isph.schemes.density_relaxation", "number", "-", "0.01", "γ of the density-invariance relaxation −γ ε_i/Δt added to the PPE source at full-support particles (Asai et al. 2012; 0: none)"},
+    {"isph.schemes.density_relaxation", "number", "-", "0", "γ of the density-invariance relaxation −γ ε_i/Δt added to the PPE source at full-support particles (Asai et al. 2012; 0: none); 0.01 for water entering a dry porous zone"},
     {"isph.hl_normalisation", "choice", "-", "continuum", "HL factor C_HL: continuum (1/2), lattice (calibrated at h/d_0) or mps (1, the naive port; formulation §9.2.2)"},
     {"isph.gc_min_eigenvalue", "number", "-", "0.3", "GC is used only where λ_min(B_i) reaches this (formulation §9.4)"},
     {"isph.ds.alpha", "number", "-", "0.85", "DS acts on pairs closer than alpha · d_ij (formulation §9.5)"},

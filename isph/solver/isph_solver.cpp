@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/Dense>
+
 #include "isph/schemes/error_compensating_source.hpp"
 #include "isph/schemes/higher_order_source.hpp"
 #include "isph/schemes/laplacian.hpp"
@@ -274,7 +276,7 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
     std::uint64_t k = ex_offsets_[b];
     double total = 0.0;
     Vec<dim> offset = Vec<dim>::Zero(), u_extrapolated = Vec<dim>::Zero(), u_kin = Vec<dim>::Zero();
-    Vec<dim> drag = Vec<dim>::Zero();  // Σ w a_drag,f: the drag acceleration of the fluid seen by b
+    double drag = 0.0;  // Σ w (c_1 + c_2 |u^k|)_f: the point-implicit drag rate of the fluid seen by b
     for (const std::uint32_t *q = neighbours_.begin(b); q != neighbours_.end(b); ++q) {
       const std::uint32_t f = *q;
       if (!is_fluid(f)) continue;
@@ -288,7 +290,7 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
       offset -= w * r;  // Σ w (x_b − x_f)
       u_extrapolated += w * u_source[f];
       u_kin += w * u_kinematic[f];
-      if (f < particles_.resistance.size()) drag += w * particles_.resistance[f];
+      if (f < drag_c1_.size()) drag += w * (drag_c1_[f] + drag_c2_[f] * u_kinematic[f].norm());
     }
     const Vec<dim> u_wall = particles_.kind[b] == ParticleKind::buffer ? particles_.velocity[b] : Vec<dim>::Zero();
     if (total <= 0.0) {
@@ -301,13 +303,15 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
     u_extrapolated /= total;
     u_kin /= total;
     drag /= total;
-    // Static walls (a_b = 0): the pressure gradient the fluid's momentum equation implies at the wall,
-    // ρ_0 (g + a_drag), as in the PPE's consistency correction and the surface pressures. With g
-    // alone the wall shows a porous medium at rest a gradient ρ_0 g while its fluid, whose predicted
-    // velocity the point-implicit drag has cut by 1/(1 + Δt c_1), settles at ρ_0 g/(1 + Δt c_1):
-    // an O(Δt c_1) mismatch at every wall particle next to porous fluid (in seepage flow the drag
-    // part of the gradient is the whole flow-driving head gradient).
-    ex_hydrostatic_[b] = rho0_ * (gravity_ + drag).dot(offset);
+    // Static walls (a_b = 0): the hydrostatic offset with the gradient the discrete projection gives
+    // a porous medium at rest, ρ_0 g/(1 + Δt c) with c = c_1 + c_2|u|: the point-implicit drag cuts
+    // the predicted velocity Δt g by 1/(1 + Δt c), and with ρ_0 g alone the wall showed an O(Δt c_1)
+    // mismatch at every wall particle next to porous fluid (a slowly growing side-wall circulation
+    // in a still layer). Not the full steady gradient ρ_0 (g − c u)/(1 + Δt c): its −c u part
+    // assumes the drag is balanced by pressure, which is false in a transient — water falling
+    // towards the floor of a dry layer then gets a suction at the wall and is pulled into it
+    // (measured: the filling case blew up at t = 0.15 s).
+    ex_hydrostatic_[b] = rho0_ * gravity_.dot(offset) / (1.0 + step_dt_ * drag);
     const Vec<dim> &n_b = particles_.wall_normal[b];
     u_boundary_source_[b] = u_extrapolated - (u_kin - u_wall).dot(n_b) * n_b;
     if (with_ghosts) {
@@ -890,6 +894,7 @@ StepReport IsphSolver<dim>::advance() {
   for (std::size_t i = 0; i < particles_.size(); ++i)
     if (is_fluid(i)) epsilon_old_[i] = shepard_[i] / lattice_shepard(particles_.volume_fraction[i]) - 1.0;
   const double dt = choose_time_step();
+  step_dt_ = dt;
   report.dt = dt;
   predict(dt);
   report.t_pairs += seconds_since(t);
@@ -996,19 +1001,35 @@ double IsphSolver<dim>::fluid_volume_by_density() const {
 
 template <int dim>
 double IsphSolver<dim>::pressure_head_at(const Vec<dim> &point) const {
-  double weight = 0.0, sum = 0.0, fluid_weight = 0.0;
-  const double s2 = kernel_.support() * kernel_.support();
+  // Linear moving least squares with the Shepard weights V_j W_j: p(x) = a_0 of the fit
+  // p_j ≈ a_0 + a·(x_j − x), exact for a linear field. Plain Shepard is not: where the particle
+  // volumes jump (a fluid–porous face, V_0 → V_0/n) its first moment is not zero, and the head of
+  // a hydrostatic layer read 2 mm (0.1 d_0) low at the face while the particle pressures were
+  // exact to 0.03 mm (docs/validation.md §4). Shepard is the fallback where the fit is degenerate
+  // (a probe at the surface or in a splash).
+  using Matrix = Eigen::Matrix<double, dim + 1, dim + 1>;
+  using Vector = Eigen::Matrix<double, dim + 1, 1>;
+  Matrix moments = Matrix::Zero();
+  Vector rhs = Vector::Zero();
+  double fluid_weight = 0.0;
+  const double s2 = kernel_.support() * kernel_.support(), h = kernel_.h();
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (!is_fluid(i) && !is_boundary(i)) continue;
-    const double d2 = grid_.displacement(point, particles_.position[i]).squaredNorm();
+    const Vec<dim> r = grid_.displacement(point, particles_.position[i]);  // x_i − x
+    const double d2 = r.squaredNorm();
     if (d2 >= s2) continue;
     const double w = particles_.volume[i] * kernel_.W(std::sqrt(d2));
-    weight += w;
-    sum += w * particles_.pressure[i];
+    Vector basis;
+    basis << 1.0, r / h;  // scaled so that the moments are O(1)
+    moments += w * basis * basis.transpose();
+    rhs += w * particles_.pressure[i] * basis;
     if (is_fluid(i)) fluid_weight += w;
   }
-  if (fluid_weight <= 0.0 || weight <= 0.0) return 0.0;
-  return sum / weight / (rho0_ * gravity_.norm());
+  if (fluid_weight <= 0.0 || moments(0, 0) <= 0.0) return 0.0;
+  const double shepard = rhs(0) / moments(0, 0);
+  const Eigen::SelfAdjointEigenSolver<Matrix> eigen(moments / moments(0, 0), Eigen::EigenvaluesOnly);
+  const double p = eigen.eigenvalues()(0) > 1e-3 ? moments.ldlt().solve(rhs)(0) : shepard;
+  return p / (rho0_ * gravity_.norm());
 }
 
 template <int dim>

@@ -89,8 +89,8 @@ class IsphSolver {
   /// the predicted positions of the last step): equal to Σ φ V when the fluid is not compressed.
   double fluid_volume_by_density() const;
 
-  /// Pressure head p/(ρ g) at a point by Shepard interpolation over fluid and boundary particles
-  /// (0 where no fluid is near).
+  /// Pressure head p/(ρ g) at a point by linear moving least squares over fluid and boundary
+  /// particles with Shepard weights (Shepard where the fit is degenerate; 0 where no fluid is near).
   double pressure_head_at(const Vec<dim> &point) const;
   /// Free-surface elevation at abscissa x: the highest fluid particle within d_0 of x plus half its
   /// spacing (benchmarks.md §3.6), NaN where there is no fluid.
@@ -186,7 +186,8 @@ class IsphSolver {
   };
   std::vector<AssemblyBuffer> assembly_buffers_;
   std::vector<double> ppe_rhs_, ppe_solution_;
-  std::vector<double> relaxation_;  ///< the density-relaxation part of each particle's PPE source
+  std::vector<double> relaxation_;
+  double step_dt_ = 0.0;  ///< Δt of the current step (the wall offsets of state * use it)  ///< the density-relaxation part of each particle's PPE source
 };
 
 }  // namespace isph

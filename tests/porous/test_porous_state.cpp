@@ -75,12 +75,14 @@ TEST(PorousLayerHydrostatics, HeadsWithinOnePercentAndContinuousAcrossTheInterfa
   const double slope = (below - above) / (4 * h);
   std::printf("  head gradient across the interface band: %.4f (exact 1)\n", slope);
   EXPECT_NEAR(slope, 1.0, 0.02);
-  // Spurious currents: reported, not asserted — the issue's bound 1e-3 √(gH) is not met yet (a slow
-  // circulation along the side walls inside the layer, docs/validation.md §4).
+  // Spurious currents after settling (t = 2 s): max |u| < 1e-3 √(gH) (issue 4). A side-wall mode
+  // at the layer's top row grows past the bound after about 6 s at Δt = 2 ms (a time-splitting
+  // error that shrinks with Δt, docs/validation.md §4).
   double max_speed = 0.0;
   for (std::size_t i = 0; i < run.particles().size(); ++i)
     if (run.particles().kind[i] == ParticleKind::fluid) max_speed = std::max(max_speed, run.particles().velocity[i].norm());
   std::printf("  max |u| at t = 2 s: %.2e m/s (1e-3 sqrt(gH) = %.2e m/s)\n", max_speed, 1e-3 * std::sqrt(9.81 * H));
+  EXPECT_LT(max_speed, 1e-3 * std::sqrt(9.81 * H));
 }
 
 // Two layers, n = 0.41 over n = 0.8 (cases/hydrostatic_two_layer, H = 0.6 m): the same checks at
@@ -108,16 +110,10 @@ TEST(PorousTwoLayerHydrostatics, HeadsVolumesAndNoJumpAtThePorousPorousFace) {
   EXPECT_GT(coarse, 20);
   run.run_to(2.0);
   const double H = 0.6;
-  // Asserted at the porous–porous checks (inside the gravel, at its face with the coarse layer,
-  // inside the coarse layer); above and at the fluid–gravel face reported only: there the head is
-  // about 3 mm low, as at the single layer's face (−0.7 % of 0.3 m there, −1.4 % of 0.2 m here;
-  // docs/validation.md §4).
   for (double y : {0.50, 0.40, 0.30, 0.20, 0.10, 0.02}) {
     const double head = run.solver->pressure_head_at(Vec2(0.5, y));
     std::printf("  y = %.2f m: head %.5f m, H - y = %.2f m (%.2f %%)\n", y, head, H - y, 100 * (head / (H - y) - 1));
-    if (y <= 0.3) {
-      EXPECT_NEAR(head, H - y, 0.01 * (H - y)) << "y = " << y;
-    }
+    EXPECT_NEAR(head, H - y, 0.01 * (H - y)) << "y = " << y;
   }
   // Jump metric as for the single layer: the head gradient across the 2h band of y = 0.2 m.
   const double below = run.solver->pressure_head_at(Vec2(0.5, 0.2 - 2 * h));
@@ -129,6 +125,7 @@ TEST(PorousTwoLayerHydrostatics, HeadsVolumesAndNoJumpAtThePorousPorousFace) {
   for (std::size_t i = 0; i < run.particles().size(); ++i)
     if (run.particles().kind[i] == ParticleKind::fluid) max_speed = std::max(max_speed, run.particles().velocity[i].norm());
   std::printf("  max |u| at t = 2 s: %.2e m/s (1e-3 sqrt(gH) = %.2e m/s)\n", max_speed, 1e-3 * std::sqrt(9.81 * H));
+  EXPECT_LT(max_speed, 1e-3 * std::sqrt(9.81 * H));
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ const std::string filling_case =
     "  water: {kind: fluid, polygon: [[0.0, 0.2], [1.0, 0.2], [1.0, 0.26], [0.0, 0.26]]}\n"
     "  layer: {kind: porous, material: gravel, polygon: [[0.0, 0.0], [1.0, 0.0], [1.0, 0.2], [0.0, 0.2]]}\n"
     "walls: {tank: {polyline: [[0.0, 0.8], [0.0, 0.0], [1.0, 0.0], [1.0, 0.8]]}}\n"
-    "isph: {particle_spacing: 0.01, end_time: 2.0}\n";
+    "isph: {particle_spacing: 0.01, end_time: 2.0, schemes: {density_relaxation: 0.01}}\n";
 
 /// Σ φ_i V_i and the particle count of the fluid.
 std::pair<double, std::size_t> fluid_volume(const ParticleSet<2> &p) {
@@ -51,11 +51,12 @@ double mean_level(const IsphSolver<2> &solver) {
   return sum / 9;
 }
 
-TEST(UnsaturatedFilling, SettlesAtThePoreLevelAndConservesTheFluidVolume) {
-  testing_support::SolverRun run(filling_case);
+/// Runs the filling to t = 2 s; returns (level − H)/d_0 and checks Σ φV = N V_0 at every step.
+double filling_level_error(const std::vector<std::string> &overrides) {
+  testing_support::SolverRun run(filling_case, overrides);
   const std::size_t N = fluid_volume(run.particles()).second;
   const double V0 = run.c.reference_volume(), A_w = N * V0, H = A_w / (n * L);
-  ASSERT_LT(A_w, n * L * t_p);  // the water fits into the pores: H = A_w/(nL) (benchmarks.md §5.2)
+  EXPECT_LT(A_w, n * L * t_p);  // the water fits into the pores: H = A_w/(nL) (benchmarks.md §5.2)
   double worst = 0.0;
   while (run.solver->time() < 2.0 - 1e-12) {
     run.solver->advance();
@@ -66,13 +67,25 @@ TEST(UnsaturatedFilling, SettlesAtThePoreLevelAndConservesTheFluidVolume) {
   std::printf("  N = %zu, A_w = %.4f m^2: level %.4f m, exact %.4f m (%+.2f d0); max |Σ φV/(N V0) − 1| = %.1e\n", N, A_w,
               level, H, (level - H) / d0, worst);
   EXPECT_LT(worst, 1e-13);
-  // benchmarks.md §5.2: within d_0/2. Without the density relaxation (isph.schemes.
-  // density_relaxation = 0) the layer stays 7 % compressed and the level 0.5–0.8 d_0 low.
-  EXPECT_NEAR(level, H, 0.5 * d0);
+  return (level - H) / d0;
+}
+
+TEST(UnsaturatedFilling, SettlesAtThePoreLevelAndConservesTheFluidVolume) {
+  // benchmarks.md §5.2: within d_0/2, with the density relaxation γ = 0.01 the case sets.
+  EXPECT_NEAR(filling_level_error({}), 0.0, 0.5);
+}
+
+TEST(UnsaturatedFilling, WithoutDensityRelaxationTheLayerStaysCompressed) {
+  // Without it ECS, being dynamic, leaves the volume error of the entry in place once the water
+  // stops: Γ/Γ_lat ≈ 1.07 in the layer and the level about 0.6 d_0 low — within the one
+  // spacing, outside benchmarks.md's d_0/2, and below the relaxed level (the switch does something).
+  const double error = filling_level_error({"isph.schemes.density_relaxation=0"});
+  EXPECT_LT(error, -0.2);
+  EXPECT_GT(error, -1.0);
 }
 
 TEST(UnsaturatedFilling, ConstantVolumeSwitchFillsThePoresAsClearWater) {
-  testing_support::SolverRun run(filling_case, {"isph.volume_variation=false"});
+  testing_support::SolverRun run(filling_case, {"isph.volume_variation=false"});  // γ = 0.01 as above
   const std::size_t N = fluid_volume(run.particles()).second;
   const double V0 = run.c.reference_volume(), A_w = N * V0;
   run.run_to(2.0);
