@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -59,30 +60,35 @@ TEST(FluidFraction, ConstantVolumeSwitchKeepsV0) {
   }
 }
 
-TEST(PorousLayerHydrostatics, HeadsWithinOnePercentAndContinuousAcrossTheInterface) {
-  testing_support::SolverRun run(read(layer_case));
+/// The hydrostatic checks of issue 4 at t = 2 s for still water of depth H: heads within 1 % of
+/// H − y at the probe heights; no pressure jump across the face at y = face, measured as the head
+/// gradient between probes at ±2h (a jump Δp would show as Δp/(4hρg); 2 % ≈ a 3 mm jump); no
+/// spurious currents, max |u| < 1e-3 √(gH). A side-wall mode at a layer's top row grows past the
+/// bound after about 6 s at Δt = 2 ms (a time-splitting error that shrinks with Δt,
+/// docs/validation.md §4), so the bound is asserted after settling, not at late times.
+void check_still_water(testing_support::SolverRun &run, double H, const std::vector<double> &probes, double face) {
   run.run_to(2.0);
-  const double H = 0.5, h = run.solver->smoothing_length();
-  for (double y : {0.45, 0.30, 0.20, 0.10, 0.02}) {
+  const double h = run.solver->smoothing_length();
+  for (double y : probes) {
     const double head = run.solver->pressure_head_at(Vec2(0.5, y));
     std::printf("  y = %.2f m: head %.5f m, H - y = %.2f m (%.2f %%)\n", y, head, H - y, 100 * (head / (H - y) - 1));
     EXPECT_NEAR(head, H - y, 0.01 * (H - y)) << "y = " << y;
   }
-  // Jump metric: the head gradient across the 2h interface band against ρg (1 m/m), from probes at
-  // ±2h around y = 0.2 m.
-  const double below = run.solver->pressure_head_at(Vec2(0.5, 0.2 - 2 * h));
-  const double above = run.solver->pressure_head_at(Vec2(0.5, 0.2 + 2 * h));
+  const double below = run.solver->pressure_head_at(Vec2(0.5, face - 2 * h));
+  const double above = run.solver->pressure_head_at(Vec2(0.5, face + 2 * h));
   const double slope = (below - above) / (4 * h);
-  std::printf("  head gradient across the interface band: %.4f (exact 1)\n", slope);
+  std::printf("  head gradient across the band of y = %.2f m: %.4f (exact 1)\n", face, slope);
   EXPECT_NEAR(slope, 1.0, 0.02);
-  // Spurious currents after settling (t = 2 s): max |u| < 1e-3 √(gH) (issue 4). A side-wall mode
-  // at the layer's top row grows past the bound after about 6 s at Δt = 2 ms (a time-splitting
-  // error that shrinks with Δt, docs/validation.md §4).
   double max_speed = 0.0;
   for (std::size_t i = 0; i < run.particles().size(); ++i)
     if (run.particles().kind[i] == ParticleKind::fluid) max_speed = std::max(max_speed, run.particles().velocity[i].norm());
   std::printf("  max |u| at t = 2 s: %.2e m/s (1e-3 sqrt(gH) = %.2e m/s)\n", max_speed, 1e-3 * std::sqrt(9.81 * H));
   EXPECT_LT(max_speed, 1e-3 * std::sqrt(9.81 * H));
+}
+
+TEST(PorousLayerHydrostatics, HeadsWithinOnePercentAndContinuousAcrossTheInterface) {
+  testing_support::SolverRun run(read(layer_case));
+  check_still_water(run, 0.5, {0.45, 0.30, 0.20, 0.10, 0.02}, 0.2);
 }
 
 // Two layers, n = 0.41 over n = 0.8 (cases/hydrostatic_two_layer, H = 0.6 m): the same checks at
@@ -108,24 +114,7 @@ TEST(PorousTwoLayerHydrostatics, HeadsVolumesAndNoJumpAtThePorousPorousFace) {
   }
   EXPECT_GT(gravel, 20);
   EXPECT_GT(coarse, 20);
-  run.run_to(2.0);
-  const double H = 0.6;
-  for (double y : {0.50, 0.40, 0.30, 0.20, 0.10, 0.02}) {
-    const double head = run.solver->pressure_head_at(Vec2(0.5, y));
-    std::printf("  y = %.2f m: head %.5f m, H - y = %.2f m (%.2f %%)\n", y, head, H - y, 100 * (head / (H - y) - 1));
-    EXPECT_NEAR(head, H - y, 0.01 * (H - y)) << "y = " << y;
-  }
-  // Jump metric as for the single layer: the head gradient across the 2h band of y = 0.2 m.
-  const double below = run.solver->pressure_head_at(Vec2(0.5, 0.2 - 2 * h));
-  const double above = run.solver->pressure_head_at(Vec2(0.5, 0.2 + 2 * h));
-  const double slope = (below - above) / (4 * h);
-  std::printf("  head gradient across the porous-porous band: %.4f (exact 1)\n", slope);
-  EXPECT_NEAR(slope, 1.0, 0.02);
-  double max_speed = 0.0;
-  for (std::size_t i = 0; i < run.particles().size(); ++i)
-    if (run.particles().kind[i] == ParticleKind::fluid) max_speed = std::max(max_speed, run.particles().velocity[i].norm());
-  std::printf("  max |u| at t = 2 s: %.2e m/s (1e-3 sqrt(gH) = %.2e m/s)\n", max_speed, 1e-3 * std::sqrt(9.81 * H));
-  EXPECT_LT(max_speed, 1e-3 * std::sqrt(9.81 * H));
+  check_still_water(run, 0.6, {0.50, 0.40, 0.30, 0.20, 0.10, 0.02}, 0.2);
 }
 
 }  // namespace
