@@ -276,7 +276,6 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
     std::uint64_t k = ex_offsets_[b];
     double total = 0.0;
     Vec<dim> offset = Vec<dim>::Zero(), u_extrapolated = Vec<dim>::Zero(), u_kin = Vec<dim>::Zero();
-    double drag = 0.0;  // Σ w (c_1 + c_2 |u^k|)_f: the point-implicit drag rate of the fluid seen by b
     for (const std::uint32_t *q = neighbours_.begin(b); q != neighbours_.end(b); ++q) {
       const std::uint32_t f = *q;
       if (!is_fluid(f)) continue;
@@ -290,7 +289,6 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
       offset -= w * r;  // Σ w (x_b − x_f)
       u_extrapolated += w * u_source[f];
       u_kin += w * u_kinematic[f];
-      if (f < drag_c1_.size()) drag += w * (drag_c1_[f] + drag_c2_[f] * u_kinematic[f].norm());
     }
     const Vec<dim> u_wall = particles_.kind[b] == ParticleKind::buffer ? particles_.velocity[b] : Vec<dim>::Zero();
     if (total <= 0.0) {
@@ -302,16 +300,12 @@ void IsphSolver<dim>::boundary_state(const std::vector<Vec<dim>> &u_source, cons
     offset /= total;
     u_extrapolated /= total;
     u_kin /= total;
-    drag /= total;
-    // Static walls (a_b = 0): the hydrostatic offset with the gradient the discrete projection gives
-    // a porous medium at rest, ρ_0 g/(1 + Δt c) with c = c_1 + c_2|u|: the point-implicit drag cuts
-    // the predicted velocity Δt g by 1/(1 + Δt c), and with ρ_0 g alone the wall showed an O(Δt c_1)
-    // mismatch at every wall particle next to porous fluid (a slowly growing side-wall circulation
-    // in a still layer). Not the full steady gradient ρ_0 (g − c u)/(1 + Δt c): its −c u part
-    // assumes the drag is balanced by pressure, which is false in a transient — water falling
-    // towards the floor of a dry layer then gets a suction at the wall and is pulled into it
-    // (measured: the filling case blew up at t = 0.15 s).
-    ex_hydrostatic_[b] = rho0_ * gravity_.dot(offset) / (1.0 + step_dt_ * drag);
+    // Static walls (a_b = 0): ρ_0 g, also next to porous fluid — the drag-consistent projection
+    // (predict/correct) makes ρ_0 g the discrete pressure gradient of a porous medium at rest. Not
+    // the steady seepage gradient ρ_0 (g − c u): it assumes the drag is balanced by pressure, which
+    // is false in a transient (water falling onto the floor of a dry layer got a wall suction and
+    // blew up at t = 0.15 s).
+    ex_hydrostatic_[b] = rho0_ * gravity_.dot(offset);
     const Vec<dim> &n_b = particles_.wall_normal[b];
     u_boundary_source_[b] = u_extrapolated - (u_kin - u_wall).dot(n_b) * n_b;
     if (with_ghosts) {
@@ -436,6 +430,7 @@ void IsphSolver<dim>::predict(double dt) {
   const auto &phi = particles_.volume_fraction;
   const bool weighted = case_.isph.phi_weighted_viscosity;
   u_star_ = u;
+  implicit_.assign(n, 1.0);
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (!is_fluid(i)) continue;
@@ -448,9 +443,17 @@ void IsphSolver<dim>::predict(double dt) {
       laplacian += (V[j] * 2.0 * mean_phi * kernel_.F_over_r(d)) * ((fluid ? u[j] : u_boundary_ghost_[j]) - u[i]);
     });
     const Vec<dim> other = viscous_factor_ * nu_ * laplacian + gravity_;
-    // Point-implicit drag (formulation §3.5): u* = (u^k + Δt a_other) / (1 + Δt (c1 + c2 |u^k|)).
-    u_star_[i] = (u[i] + dt * other) / (1.0 + dt * (drag_c1_[i] + drag_c2_[i] * u[i].norm()));
-    particles_.resistance[i] = (u_star_[i] - u[i]) / dt - other;
+    // Point-implicit drag (formulation §3.5) in a drag-consistent projection [derived]: the step is
+    // u^{k+1} = (u^k + Δt (a_other − ∇p/ρ_0)) / (1 + Δt c), c = c1 + c2 |u^k|, i.e. u* as below and
+    // the corrector divides the pressure acceleration by the same 1 + Δt c (and the PPE source is
+    // multiplied by it). Applying the factor to u* alone made the discrete gradient of a medium at
+    // rest ρ_0 g/(1 + Δt c) — not what walls and surfaces impose — and a side-wall mode in a still
+    // layer grew past 1e-3 √(gH) within 6 s; with it max |u| stays at 6e-6 m/s to 10 s.
+    // `resistance` is the drag acceleration −c u^k: g + resistance is the steady pressure gradient.
+    const double c = drag_c1_.empty() ? 0.0 : drag_c1_[i] + drag_c2_[i] * u[i].norm();
+    u_star_[i] = (u[i] + dt * other) / (1.0 + dt * c);
+    implicit_[i] = 1.0 + dt * c;
+    particles_.resistance[i] = -c * u[i];
   }
   x_old_ = x;
   u_old_ = u;
@@ -622,7 +625,9 @@ void IsphSolver<dim>::assemble_pressure_equation(double dt) {
         ppe_solution_[row] = surface_pressure_[i];
         anchored[row] = 1;
       } else {
-        double b = -V[i] * (rho0_ / dt) * rhs_[i];
+        // ∇·((1/(1 + Δt c)) ∇p) ≈ ∇²p/(1 + Δt c_i) with c locally uniform: the source carries the
+        // drag factor of the drag-consistent projection (predict).
+        double b = -V[i] * (rho0_ / dt) * rhs_[i] * implicit_[i];
         double diagonal = 0.0;
         Vec<dim> moment = Vec<dim>::Zero();  // m_i = Σ_j V_j c_ij r_ij
         for_each_pair(i, neighbours_, grid_, x, kernel_.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
@@ -788,7 +793,7 @@ void IsphSolver<dim>::correct(double dt) {
       if (!is_fluid(j) && !is_boundary(j)) return;
       sum += (V[j] * (p[j] - p[i]) * kernel_.F_over_r(d)) * r;
     });
-    u[i] = u_star_[i] - (dt / rho0_) * (correction_[i] * sum);
+    u[i] = u_star_[i] - (dt / rho0_) * (correction_[i] * sum) / implicit_[i];  // drag-consistent (predict)
   }
 }
 
@@ -894,7 +899,6 @@ StepReport IsphSolver<dim>::advance() {
   for (std::size_t i = 0; i < particles_.size(); ++i)
     if (is_fluid(i)) epsilon_old_[i] = shepard_[i] / lattice_shepard(particles_.volume_fraction[i]) - 1.0;
   const double dt = choose_time_step();
-  step_dt_ = dt;
   report.dt = dt;
   predict(dt);
   report.t_pairs += seconds_since(t);

@@ -186,8 +186,8 @@ class IsphSolver {
   };
   std::vector<AssemblyBuffer> assembly_buffers_;
   std::vector<double> ppe_rhs_, ppe_solution_;
-  std::vector<double> relaxation_;
-  double step_dt_ = 0.0;  ///< Δt of the current step (the wall offsets of state * use it)  ///< the density-relaxation part of each particle's PPE source
+  std::vector<double> relaxation_;  ///< the density-relaxation part of each particle's PPE source
+  std::vector<double> implicit_;    ///< 1 + Δt (c_1 + c_2 |u^k|): the point-implicit drag factor of the step
 };
 
 }  // namespace isph

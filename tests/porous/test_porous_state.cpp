@@ -63,10 +63,11 @@ TEST(FluidFraction, ConstantVolumeSwitchKeepsV0) {
 /// The hydrostatic checks of issue 4 at t = 2 s for still water of depth H: heads within 1 % of
 /// H − y at the probe heights; no pressure jump across the face at y = face, measured as the head
 /// gradient between probes at ±2h (a jump Δp would show as Δp/(4hρg); 2 % ≈ a 3 mm jump); no
-/// spurious currents, max |u| < 1e-3 √(gH). A side-wall mode at a layer's top row grows past the
-/// bound after about 6 s at Δt = 2 ms (a time-splitting error that shrinks with Δt,
-/// docs/validation.md §4), so the bound is asserted after settling, not at late times.
-void check_still_water(testing_support::SolverRun &run, double H, const std::vector<double> &probes, double face) {
+/// spurious currents, max |u| < 1e-3 √(gH), at t = 2 s and again at t_end: before the
+/// drag-consistent projection a side-wall mode at a layer's top row grew past the bound by 6 s
+/// (docs/validation.md §4).
+void check_still_water(testing_support::SolverRun &run, double H, const std::vector<double> &probes, double face,
+                       double t_end) {
   run.run_to(2.0);
   const double h = run.solver->smoothing_length();
   for (double y : probes) {
@@ -84,11 +85,17 @@ void check_still_water(testing_support::SolverRun &run, double H, const std::vec
     if (run.particles().kind[i] == ParticleKind::fluid) max_speed = std::max(max_speed, run.particles().velocity[i].norm());
   std::printf("  max |u| at t = 2 s: %.2e m/s (1e-3 sqrt(gH) = %.2e m/s)\n", max_speed, 1e-3 * std::sqrt(9.81 * H));
   EXPECT_LT(max_speed, 1e-3 * std::sqrt(9.81 * H));
+  run.run_to(t_end);
+  max_speed = 0.0;
+  for (std::size_t i = 0; i < run.particles().size(); ++i)
+    if (run.particles().kind[i] == ParticleKind::fluid) max_speed = std::max(max_speed, run.particles().velocity[i].norm());
+  std::printf("  max |u| at t = %.0f s: %.2e m/s\n", t_end, max_speed);
+  EXPECT_LT(max_speed, 1e-3 * std::sqrt(9.81 * H));
 }
 
 TEST(PorousLayerHydrostatics, HeadsWithinOnePercentAndContinuousAcrossTheInterface) {
   testing_support::SolverRun run(read(layer_case));
-  check_still_water(run, 0.5, {0.45, 0.30, 0.20, 0.10, 0.02}, 0.2);
+  check_still_water(run, 0.5, {0.45, 0.30, 0.20, 0.10, 0.02}, 0.2, 10.0);
 }
 
 // Two layers, n = 0.41 over n = 0.8 (cases/hydrostatic_two_layer, H = 0.6 m): the same checks at
@@ -114,7 +121,7 @@ TEST(PorousTwoLayerHydrostatics, HeadsVolumesAndNoJumpAtThePorousPorousFace) {
   }
   EXPECT_GT(gravel, 20);
   EXPECT_GT(coarse, 20);
-  check_still_water(run, 0.6, {0.50, 0.40, 0.30, 0.20, 0.10, 0.02}, 0.2);
+  check_still_water(run, 0.6, {0.50, 0.40, 0.30, 0.20, 0.10, 0.02}, 0.2, 6.0);
 }
 
 }  // namespace
