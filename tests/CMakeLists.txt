@@ -11,7 +11,10 @@ function(isph_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              ISPH_SHARED_DATA_DIR="${ISPH_SHARED_DATA_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  # One OpenMP thread per test process: `ctest -j 2` already fills the cores, and two 2-thread
+  # OpenMP teams on 2 cores spin against each other (the suite took 6 min instead of 3). Tests
+  # that need threads ask for them (`--threads 2`).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name} ENVIRONMENT "OMP_NUM_THREADS=1")
 endfunction()
 
 isph_test(test_coupling
