@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "isph/app/cli.hpp"
 #include "isph/app/exit_codes.hpp"
 #include "isph/io/particle_snapshot.hpp"
+#include "tests/app/cli_driver.hpp"
 
 namespace isph {
 namespace {
@@ -20,53 +20,33 @@ using testing::MatchesRegex;
 
 const fs::path source_dir(ISPH_SOURCE_DIR);
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(std::vector<std::string> args) {
-  args.insert(args.begin(), "isph");
-  std::vector<const char *> argv;
-  for (const std::string &a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = isph_main(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
-
-fs::path fresh_directory(const std::string &name) {
-  const fs::path dir = fs::temp_directory_path() / ("isph_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-nlohmann::json read_json(const fs::path &file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
-}
+using testing_support::CliResult;
+using testing_support::fresh_directory;
+using testing_support::read_json;
+using testing_support::run_isph;
 
 TEST(Cli, VersionAndHelp) {
-  const Result v = run({"--version"});
+  const CliResult v = run_isph({"--version"});
   EXPECT_EQ(v.code, exit_code::ok);
   EXPECT_THAT(v.out, HasSubstr("isph 0.1.0 (commit "));
-  const Result h = run({"--help"});
+  const CliResult h = run_isph({"--help"});
   EXPECT_EQ(h.code, exit_code::ok);
   EXPECT_THAT(h.out, HasSubstr("check"));
-  const Result ch = run({"check", "--help"});
+  const CliResult ch = run_isph({"check", "--help"});
   EXPECT_EQ(ch.code, exit_code::ok);
   EXPECT_THAT(ch.out, HasSubstr("--set"));
   EXPECT_THAT(ch.out, HasSubstr("--output"));
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
-  EXPECT_EQ(run({}).code, exit_code::bad_input);
-  EXPECT_EQ(run({"check"}).code, exit_code::bad_input);
-  EXPECT_EQ(run({"frobnicate"}).code, exit_code::bad_input);
+  EXPECT_EQ(run_isph({}).code, exit_code::bad_input);
+  EXPECT_EQ(run_isph({"check"}).code, exit_code::bad_input);
+  EXPECT_EQ(run_isph({"frobnicate"}).code, exit_code::bad_input);
 }
 
 TEST(Cli, CheckWritesInitialParticlesAndSetup) {
-  const fs::path out = fresh_directory("rockfill");
-  const Result r = run({"check", (source_dir / "cases/rockfill_dam/case.yaml").string(), "-o", out.string()});
+  const fs::path out = fresh_directory("cli_rockfill");
+  const CliResult r = run_isph({"check", (source_dir / "cases/rockfill_dam/case.yaml").string(), "-o", out.string()});
   ASSERT_EQ(r.code, exit_code::ok) << r.err;
   EXPECT_THAT(r.out, HasSubstr("h          0.0374817 m"));
   EXPECT_THAT(r.out, HasSubstr("K_p 1.6206e-06 m^2"));
@@ -81,9 +61,9 @@ TEST(Cli, CheckWritesInitialParticlesAndSetup) {
 
 TEST(Cli, CoarserSpacingOverrideReportsAboutAQuarterOfTheAreaFill) {
   const std::string file = (source_dir / "cases/rockfill_dam/case.yaml").string();
-  const fs::path fine = fresh_directory("fine"), coarse = fresh_directory("coarse");
-  ASSERT_EQ(run({"check", file, "-o", fine.string()}).code, exit_code::ok);
-  ASSERT_EQ(run({"check", file, "--set", "isph.particle_spacing=0.04", "-o", coarse.string()}).code, exit_code::ok);
+  const fs::path fine = fresh_directory("cli_fine"), coarse = fresh_directory("cli_coarse");
+  ASSERT_EQ(run_isph({"check", file, "-o", fine.string()}).code, exit_code::ok);
+  ASSERT_EQ(run_isph({"check", file, "--set", "isph.particle_spacing=0.04", "-o", coarse.string()}).code, exit_code::ok);
   const nlohmann::json f = read_json(fine / "setup.json"), c = read_json(coarse / "setup.json");
   EXPECT_DOUBLE_EQ(c["particle_spacing"].get<double>(), 0.04);
   // The dam's skeleton fills an area (∝ 1/d²) plus its continuation under the floor, whose depth
@@ -98,7 +78,7 @@ TEST(Cli, CoarserSpacingOverrideReportsAboutAQuarterOfTheAreaFill) {
 }
 
 TEST(Cli, PorosityAboveOneExitsTwoWithFileLineColumn) {
-  const fs::path dir = fresh_directory("bad");
+  const fs::path dir = fresh_directory("cli_bad");
   fs::create_directories(dir);
   std::ifstream in(source_dir / "cases/rockfill_dam/case.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), {});
@@ -106,7 +86,7 @@ TEST(Cli, PorosityAboveOneExitsTwoWithFileLineColumn) {
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(), "porosity: 1.7");
   std::ofstream(dir / "case.yaml") << text;
-  const Result r = run({"check", (dir / "case.yaml").string()});
+  const CliResult r = run_isph({"check", (dir / "case.yaml").string()});
   EXPECT_EQ(r.code, exit_code::bad_input);
   EXPECT_THAT(r.err, MatchesRegex(".*case\\.yaml:[0-9]+:[0-9]+: materials\\.gravel\\.porosity: "
                                   "expected a porosity in \\(0, 1\\], found '1\\.7'\n"));
@@ -115,13 +95,13 @@ TEST(Cli, PorosityAboveOneExitsTwoWithFileLineColumn) {
 }
 
 TEST(Cli, MissingCaseFileExitsTwo) {
-  const Result r = run({"check", "/nonexistent/case.yaml"});
+  const CliResult r = run_isph({"check", "/nonexistent/case.yaml"});
   EXPECT_EQ(r.code, exit_code::bad_input);
   EXPECT_THAT(r.err, HasSubstr("/nonexistent/case.yaml: cannot read the case file"));
 }
 
 TEST(Cli, BadOverrideExitsTwo) {
-  const Result r = run({"check", (source_dir / "cases/dam_break/case.yaml").string(), "--set", "isph.cfl=2"});
+  const CliResult r = run_isph({"check", (source_dir / "cases/dam_break/case.yaml").string(), "--set", "isph.cfl=2"});
   EXPECT_EQ(r.code, exit_code::bad_input);
   EXPECT_THAT(r.err, HasSubstr("--set isph.cfl=2: isph.cfl: expected a Courant number in (0, 1], found '2'"));
 }
@@ -150,17 +130,17 @@ fs::path write_small_dam(const fs::path &dir, const std::string &boundaries) {
 }
 
 TEST(Cli, SeepageHelpAndUsage) {
-  const Result h = run({"seepage", "--help"});
+  const CliResult h = run_isph({"seepage", "--help"});
   EXPECT_EQ(h.code, exit_code::ok);
   EXPECT_THAT(h.out, HasSubstr("--output"));
   EXPECT_THAT(h.out, HasSubstr("--set"));
-  EXPECT_EQ(run({"seepage", (source_dir / "cases/rockfill_dam/case.yaml").string()}).code, exit_code::bad_input);
+  EXPECT_EQ(run_isph({"seepage", (source_dir / "cases/rockfill_dam/case.yaml").string()}).code, exit_code::bad_input);
 }
 
 TEST(Cli, SeepageOfTheRockfillDamWritesItsResults) {
   // The shipped case end to end: the upstream level is found for q = 0.02546 m²/s.
-  const fs::path out = fresh_directory("seepage_rockfill");
-  const Result r = run({"seepage", (source_dir / "cases/rockfill_dam/case.yaml").string(), "-o", out.string()});
+  const fs::path out = fresh_directory("cli_seepage_rockfill");
+  const CliResult r = run_isph({"seepage", (source_dir / "cases/rockfill_dam/case.yaml").string(), "-o", out.string()});
   ASSERT_EQ(r.code, exit_code::ok) << r.err;
   EXPECT_THAT(r.out, HasSubstr("seepage: cycle 0"));  // progress per nonlinear iteration
   const nlohmann::json s = read_json(out / "summary.json");
@@ -211,9 +191,9 @@ TEST(Cli, SeepageOfTheRockfillDamWritesItsResults) {
 }
 
 TEST(Cli, SeepageProbeOutsideTheBodyIsNan) {
-  const fs::path dir = fresh_directory("seepage_small");
+  const fs::path dir = fresh_directory("cli_seepage_small");
   const fs::path file = write_small_dam(dir, "{reservoir_level: 1.0, tailwater_level: 0.2}");
-  ASSERT_EQ(run({"seepage", file.string(), "-o", (dir / "out").string()}).code, exit_code::ok);
+  ASSERT_EQ(run_isph({"seepage", file.string(), "-o", (dir / "out").string()}).code, exit_code::ok);
   std::ifstream probes(dir / "out/probes.csv");
   std::string header, row;
   std::getline(probes, header);
@@ -226,10 +206,10 @@ TEST(Cli, SeepageProbeOutsideTheBodyIsNan) {
 TEST(Cli, SeepageResultsAreDeterministic) {
   // DEVELOPERS.md: the same input gives the same result; every output file is identical byte for
   // byte except the wall time in summary.json.
-  const fs::path dir = fresh_directory("seepage_twice");
+  const fs::path dir = fresh_directory("cli_seepage_twice");
   const fs::path file = write_small_dam(dir, "{reservoir_level: 1.0, tailwater_level: 0.2}");
-  ASSERT_EQ(run({"seepage", file.string(), "-o", (dir / "a").string()}).code, exit_code::ok);
-  ASSERT_EQ(run({"seepage", file.string(), "-o", (dir / "b").string()}).code, exit_code::ok);
+  ASSERT_EQ(run_isph({"seepage", file.string(), "-o", (dir / "a").string()}).code, exit_code::ok);
+  ASSERT_EQ(run_isph({"seepage", file.string(), "-o", (dir / "b").string()}).code, exit_code::ok);
   auto text = [](const fs::path &f) {
     std::ifstream in(f, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), {});
@@ -244,9 +224,9 @@ TEST(Cli, SeepageResultsAreDeterministic) {
 }
 
 TEST(Cli, SeepageThatDoesNotConvergeExitsThreeWithADiagnosis) {
-  const fs::path dir = fresh_directory("seepage_diverge");
+  const fs::path dir = fresh_directory("cli_seepage_diverge");
   const fs::path file = write_small_dam(dir, "{reservoir_level: 1.0, tailwater_level: 0.2}");
-  const Result r = run({"seepage", file.string(), "-o", (dir / "out").string(), "--set", "reference.max_iterations=1"});
+  const CliResult r = run_isph({"seepage", file.string(), "-o", (dir / "out").string(), "--set", "reference.max_iterations=1"});
   EXPECT_EQ(r.code, exit_code::diverged);
   EXPECT_THAT(r.err, MatchesRegex("isph seepage: .*case\\.yaml: did not converge: Newton did not reach .*\n"));
   EXPECT_FALSE(fs::exists(dir / "out/summary.json"));  // no result rather than a wrong one
@@ -254,9 +234,9 @@ TEST(Cli, SeepageThatDoesNotConvergeExitsThreeWithADiagnosis) {
 }
 
 TEST(Cli, SeepageWithoutLevelsExitsTwo) {
-  const fs::path dir = fresh_directory("seepage_levels");
+  const fs::path dir = fresh_directory("cli_seepage_levels");
   const fs::path file = write_small_dam(dir, "{tailwater_level: 0.2}");
-  const Result r = run({"seepage", file.string(), "-o", (dir / "out").string()});
+  const CliResult r = run_isph({"seepage", file.string(), "-o", (dir / "out").string()});
   EXPECT_EQ(r.code, exit_code::bad_input);
   EXPECT_THAT(r.err, HasSubstr("boundaries.reservoir_level: the continuum reference needs boundaries.reservoir_level "
                                "or boundaries.inflow.unit_discharge"));

@@ -1,16 +1,15 @@
 // `isph run` end to end: outputs, restart bit-identity, and clean failure (exit 3).
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "isph/app/cli.hpp"
 #include "isph/app/exit_codes.hpp"
 #include "isph/io/checkpoint.hpp"
 #include "isph/io/particle_snapshot.hpp"
+#include "tests/app/cli_driver.hpp"
 
 namespace isph {
 namespace {
@@ -20,30 +19,10 @@ using testing::HasSubstr;
 
 const std::string dam_break = std::string(ISPH_SOURCE_DIR) + "/cases/dam_break/case.yaml";
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result isph(std::vector<std::string> args) {
-  args.insert(args.begin(), "isph");
-  std::vector<const char *> argv;
-  for (const std::string &a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = isph_main(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
-
-fs::path fresh(const std::string &name) {
-  const fs::path dir = fs::temp_directory_path() / ("isph_run_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-nlohmann::json json_of(const fs::path &file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
-}
+using testing_support::CliResult;
+using testing_support::fresh_directory;
+using testing_support::read_json;
+using testing_support::run_isph;
 
 // The same intervals in every run, so only the end time differs.
 const std::vector<std::string> intervals{"--set", "isph.output_interval=0.02", "--set", "isph.checkpoint_interval=0.03",
@@ -57,12 +36,12 @@ std::vector<std::string> run_args(const fs::path &out, double end, const std::ve
 }
 
 TEST(IsphRun, WritesSnapshotsProbesCheckpointAndSummary) {
-  const fs::path out = fresh("outputs");
-  const Result r = isph(run_args(out, 0.05));
+  const fs::path out = fresh_directory("run_outputs");
+  const CliResult r = run_isph(run_args(out, 0.05));
   ASSERT_EQ(r.code, exit_code::ok) << r.err;
   EXPECT_TRUE(fs::exists(out / "particles.xdmf"));
   EXPECT_TRUE(fs::exists(out / "checkpoint.h5"));
-  const nlohmann::json s = json_of(out / "summary.json");
+  const nlohmann::json s = read_json(out / "summary.json");
   EXPECT_EQ(s["status"], "completed");
   EXPECT_GE(s["simulated_time"].get<double>(), 0.05);
   EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.0);
@@ -81,13 +60,13 @@ TEST(IsphRun, WritesSnapshotsProbesCheckpointAndSummary) {
 }
 
 TEST(IsphRun, RestartIsBitIdenticalToAnUninterruptedRun) {
-  const fs::path straight = fresh("straight"), first = fresh("first"), second = fresh("second");
-  ASSERT_EQ(isph(run_args(straight, 0.12)).code, exit_code::ok);
-  ASSERT_EQ(isph(run_args(first, 0.05)).code, exit_code::ok);  // stops between checkpoints
+  const fs::path straight = fresh_directory("run_straight"), first = fresh_directory("run_first"), second = fresh_directory("run_second");
+  ASSERT_EQ(run_isph(run_args(straight, 0.12)).code, exit_code::ok);
+  ASSERT_EQ(run_isph(run_args(first, 0.05)).code, exit_code::ok);  // stops between checkpoints
   const RunCheckpoint stop = read_checkpoint(first / "checkpoint.h5");
   ASSERT_GT(stop.step, 0);
   std::vector<std::string> resume = run_args(second, 0.12, {"--restart", (first / "checkpoint.h5").string()});
-  const Result r = isph(resume);
+  const CliResult r = run_isph(resume);
   ASSERT_EQ(r.code, exit_code::ok) << r.err;
   const RunCheckpoint a = read_checkpoint(straight / "checkpoint.h5"), b = read_checkpoint(second / "checkpoint.h5");
   EXPECT_EQ(a.step, b.step);
@@ -103,8 +82,8 @@ TEST(IsphRun, RestartIsBitIdenticalToAnUninterruptedRun) {
 
 TEST(IsphRun, ParticleLeavingTheDomainStopsWithDiagnosisAndKeepsTheCheckpoint) {
   // A domain lid just above the column: the run-up at the far wall leaves it around t = 0.3 s.
-  const fs::path out = fresh("escape");
-  const Result r = isph(run_args(out, 1.0, {"--set", "domain.max=[0.7, 0.35]", "--set",
+  const fs::path out = fresh_directory("run_escape");
+  const CliResult r = run_isph(run_args(out, 1.0, {"--set", "domain.max=[0.7, 0.35]", "--set",
                                             "walls.tank.polyline=[[0, 0.34], [0, 0], [0.584, 0], [0.584, 0.34]]"}));
   EXPECT_EQ(r.code, exit_code::diverged);
   EXPECT_THAT(r.err, testing::MatchesRegex("isph: run stopped at step [0-9]+, t = [0-9.e-]+ s: particle [0-9]+: left "
@@ -116,13 +95,13 @@ TEST(IsphRun, ParticleLeavingTheDomainStopsWithDiagnosisAndKeepsTheCheckpoint) {
   SnapshotMetadata failed;
   read_particle_snapshot(out / "failure.h5", &failed);
   EXPECT_LT(kept.time, failed.time);
-  EXPECT_EQ(json_of(out / "summary.json")["status"], "failed");
+  EXPECT_EQ(read_json(out / "summary.json")["status"], "failed");
   fs::remove_all(out);
 }
 
 TEST(IsphRun, UnconvergedPressureSolveStopsWithDiagnosis) {
-  const fs::path out = fresh("ppe");
-  const Result r = isph(run_args(out, 0.05, {"--set", "isph.ppe.max_iterations=1", "--set", "isph.ppe.tolerance=1e-14"}));
+  const fs::path out = fresh_directory("run_ppe");
+  const CliResult r = run_isph(run_args(out, 0.05, {"--set", "isph.ppe.max_iterations=1", "--set", "isph.ppe.tolerance=1e-14"}));
   EXPECT_EQ(r.code, exit_code::diverged);
   EXPECT_THAT(r.err, HasSubstr("the pressure Poisson equation did not converge: relative residual"));
   EXPECT_THAT(r.err, HasSubstr("after 1 iterations (tolerance 1e-14)"));
@@ -130,8 +109,8 @@ TEST(IsphRun, UnconvergedPressureSolveStopsWithDiagnosis) {
 }
 
 TEST(IsphRun, BadRunOptionsExitTwo) {
-  EXPECT_EQ(isph({"run", dam_break}).code, exit_code::bad_input);  // no -o
-  const Result r = isph({"run", dam_break, "-o", fresh("bad").string(), "--set", "isph.cfl=3"});
+  EXPECT_EQ(run_isph({"run", dam_break}).code, exit_code::bad_input);  // no -o
+  const CliResult r = run_isph({"run", dam_break, "-o", fresh_directory("run_bad").string(), "--set", "isph.cfl=3"});
   EXPECT_EQ(r.code, exit_code::bad_input);
   EXPECT_THAT(r.err, HasSubstr("isph.cfl"));
 }

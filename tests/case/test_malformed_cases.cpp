@@ -236,6 +236,12 @@ TEST(MalformedCase, CourantNumberAboveOne) {
                     {14, 52, "isph.cfl", "expected a Courant number in (0, 1], found '1.5'"});
 }
 
+TEST(MalformedCase, DensityRelaxationAboveItsRange) {
+  expect_case_error(with_line(14, "isph: {particle_spacing: 0.05, end_time: 1.0, schemes: {density_relaxation: 0.5}}"),
+                    {14, 77, "isph.schemes.density_relaxation",
+                     "expected a relaxation coefficient in [0, 0.1] (0.05 already blows up the filling case), found '0.5'"});
+}
+
 TEST(MalformedCase, NoWater) {
   std::vector<std::string> lines = base_lines;
   lines.erase(lines.begin() + 7);  // drop the water region (line 8)
