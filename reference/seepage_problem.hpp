@@ -17,9 +17,10 @@
 //   setup_system()  DoFs, hanging-node constraints, sparsity, the boundary DoF sets (§10);
 //   assemble()      the residual R(h)(v) = ∫ k_r K_F ∇h·∇v − f v and its linearisation (§3.2, §3.3);
 //   solve()         continuation in (b, ε, δ) (§3.4) × seepage-face active set (§5.2) × Newton with
-//                   line search and a Picard fallback, inside a secant search for H1 when the case
-//                   prescribes a discharge instead (§7.2);
-//   refine()        Kelly indicator + phreatic-line and exit-point markers, SolutionTransfer (§8.4);
+//                   line search and a Picard fallback (seepage_solve.cpp), inside a secant search for
+//                   H1 when the case prescribes a discharge instead (§7.2, upstream_level.cpp);
+//   refine()        Kelly indicator + phreatic-line and exit-point markers, SolutionTransfer (§8.4,
+//                   seepage_refine.cpp);
 //   output()        VTU, samples at points, the phreatic line (seepage_output.cpp).
 #include <functional>
 #include <iosfwd>
@@ -137,12 +138,17 @@ class SeepageProblem {
     Stage stage;
   };
 
+  // Set-up, boundary values, the linear solve, the summary (seepage_problem.cpp).
   void read_case();
   void classify_dofs();
   void apply_boundary_values();
   bool update_cut_cells();
   /// min and max of ψ = h − z over the nodes (support points) of a cell.
   std::pair<double, double> nodal_pressure_head_range(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell) const;
+  void solve_linear_system();
+  void record_cycle(int cycle);
+
+  // The nonlinear solve and its continuation (seepage_solve.cpp).
   /// Where a solve starts: nothing (the initial guess), the previous cycle's transferred solution
   /// (or a solution of this cycle through a wider ramp), or a converged solution of this cycle
   /// (the upstream-level search).
@@ -155,20 +161,24 @@ class SeepageProblem {
   void solve_stage(const Stage &stage, int stage_index, bool may_stall);
   void continue_to(const Stage &target, int stage_index, std::optional<State> &last, int depth);
   int newton(double tolerance, int stage_index, int active_set_iteration, bool may_stall);
-  void solve_linear_system();
+  double relative_residual() const;
+  void progress_line(const IterationRecord &r) const;
+
+  // The discharge and the upstream-level search (upstream_level.cpp).
   void find_upstream_level();
+  /// H1(q) of the 1-D Forchheimer–Dupuit model (V5) that starts the level search (§7.2).
+  std::function<double(double)> upstream_level_model() const;
   double solve_at_level(double level);
   void measure_discharge();
-  double relative_residual() const;
   double body_width_at(double z) const;
+
+  // Refinement (seepage_refine.cpp) and sampling (seepage_output.cpp).
+  dealii::Point<dim> exit_point() const;
   /// Top of the body on the vertical through x (NaN if x misses it).
   double body_top_at(double x) const;
   /// The active cell and reference point containing p (boundary points included), or none.
   std::optional<std::pair<typename dealii::DoFHandler<dim>::active_cell_iterator, dealii::Point<dim>>> locate(
       const dealii::Point<dim> &p, typename dealii::Triangulation<dim>::active_cell_iterator &hint) const;
-  void progress_line(const IterationRecord &r) const;
-  dealii::Point<dim> exit_point() const;
-  void record_cycle(int cycle);
 
   Case case_;
   std::ostream *progress_;
