@@ -21,7 +21,7 @@ isph_test(test_coupling
   SOURCES case/test_case_loading.cpp case/test_malformed_cases.cpp case/test_schema.cpp
           geometry/test_polygon.cpp materials/test_resistance.cpp
           discretisation/test_particle_layout.cpp discretisation/test_zone_mesh.cpp
-  LIBRARIES isph_particle_layout isph_zone_mesh)
+  LIBRARIES isph_particle_layout isph_zone_mesh isph_setup)
 
 isph_test(test_solver
   SOURCES solver/test_kernel.cpp solver/test_neighbours.cpp solver/test_linear_solvers.cpp
@@ -44,7 +44,11 @@ isph_test(test_isph
 
 isph_test(test_reference
   SOURCES reference/test_zone_triangulation.cpp reference/test_constitutive.cpp reference/test_seepage.cpp
-  LIBRARIES isph_reference)
+  LIBRARIES isph_reference isph_setup)
+
+# The regression driver of behaviour-preserving changes (scripts/regression-check.sh); not a test.
+add_executable(isph_state_driver regression/state_driver.cpp)
+target_link_libraries(isph_state_driver PRIVATE isph_setup isph_io)
 
 # End to end, as a user runs it: the `isph` binary on a shipped case, its output read by h5py.
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)

@@ -2,11 +2,15 @@
 // A case: everything both solvers need to know about one problem, read from one YAML file
 // (docs/case-format.md). Plain data, validated on loading: a Case that exists is consistent.
 #include <map>
+#include <stdexcept>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include "coupling/case/case_error.hpp"
+#include "coupling/case/schema.hpp"
 #include "coupling/geometry/polygon.hpp"
 #include "coupling/geometry/polyline.hpp"
 #include "coupling/materials/resistance.hpp"
@@ -73,13 +77,24 @@ struct GaugeStation {
   double x;  ///< free-surface elevation is recorded at this abscissa [m]
 };
 
-struct Schemes {
-  bool HS = true, HL = true, ECS = true, GC = true, DS = true;
-  double density_relaxation = 0.0;  ///< γ of −γ ε/Δt in the PPE source (Asai et al. 2012)
+/// The values of the keys the particle solver's schemes contribute to the schema (isph/schemes/),
+/// by key path. Each scheme reads its own; the loader has checked type and range.
+class SchemeSettings {
+ public:
+  using Value = std::variant<bool, double, std::string>;
+  void set(const std::string &path, Value value) { values_[path] = std::move(value); }
+  bool boolean(std::string_view path) const { return get<bool>(path); }
+  double number(std::string_view path) const { return get<double>(path); }
+  const std::string &choice(std::string_view path) const { return get<std::string>(path); }
+
+ private:
+  template <typename T>
+  const T &get(std::string_view path) const;
+  std::map<std::string, Value, std::less<>> values_;
 };
 
 struct PpeSettings {
-  std::string solver;          ///< bicgstab | cg
+  std::string solver;          ///< bicgstab (the wall extrapolation makes the matrix non-symmetric)
   std::string preconditioner;  ///< amg | jacobi
   double tolerance;
   int max_iterations;
@@ -94,8 +109,6 @@ struct FreeSurfaceSettings {
   double isolated_threshold;
   double band_eigenvalue;  ///< surface band: interior particles with λ_min(B) below this (0: none)
 };
-
-enum class HlNormalisation { continuum, lattice, mps };
 
 struct IsphSettings {
   double particle_spacing;  ///< d_0 [m]
@@ -112,11 +125,7 @@ struct IsphSettings {
   int reorder_interval;  ///< steps between physical re-sorts by cell key
   bool volume_variation;
   bool phi_weighted_viscosity;  ///< (ν/φ)∇·(φ∇u) rather than ν∇²u
-  Schemes schemes;
-  HlNormalisation hl_normalisation;
-  double gc_min_eigenvalue;
-  double ds_alpha;
-  double ds_relaxation;
+  SchemeSettings schemes;       ///< HS, HL, ECS, GC, DS, … (isph/schemes/registry.cpp)
   FreeSurfaceSettings free_surface;
   PpeSettings ppe;
 };
@@ -142,6 +151,10 @@ struct ReferenceSettings {
 };
 
 struct Case {
+  /// The per-particle blend of the closures keeps one share per material on the stack
+  /// (isph/porous/porous_state.cpp); more materials than this are refused.
+  static constexpr int max_materials = 8;
+
   std::string file;  ///< the case file as given on the command line
   std::string name;
   std::string description;
@@ -168,6 +181,8 @@ struct Case {
   double smoothing_length() const;
   /// Particle layers that make a wall (or buffer) at least one kernel support 2h thick.
   int layers_for_support() const;
+  /// Cell size of the particle solver's neighbour grid: the Verlet search radius 2h + skin.
+  double neighbour_cell_size() const;
 
   /// Where a key (concrete dotted path, e.g. "regions.dam.polygon") was given, so that checks
   /// made after loading (particle layout, solver set-up) can point at the file and line.
@@ -175,10 +190,19 @@ struct Case {
   [[noreturn]] void fail(const std::string &key_path, const std::string &message) const;
 };
 
-/// Reads and validates a case file, applying `--set` overrides first. Throws CaseError.
-Case load_case(const std::string &file, const std::vector<std::string> &overrides = {});
+template <typename T>
+const T &SchemeSettings::get(std::string_view path) const {
+  const auto it = values_.find(path);
+  if (it == values_.end() || !std::holds_alternative<T>(it->second))
+    throw std::logic_error("scheme setting '" + std::string(path) + "' was not read as declared");
+  return std::get<T>(it->second);
+}
+
+/// Reads and validates a case file against `schema`, applying `--set` overrides first. Throws
+/// CaseError. (The particle solver's complete schema: isph/setup/isph_case.hpp.)
+Case load_case(const std::string &file, const std::vector<std::string> &overrides, const CaseSchema &schema);
 /// The same for YAML text; `file` only labels the messages.
-Case load_case_from_text(const std::string &yaml, const std::string &file,
-                         const std::vector<std::string> &overrides = {});
+Case load_case_from_text(const std::string &yaml, const std::string &file, const std::vector<std::string> &overrides,
+                         const CaseSchema &schema);
 
 }  // namespace isph

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "coupling/case/schema.hpp"
 
 namespace isph {
 
@@ -110,7 +109,7 @@ std::string Field::found() const {
 }
 
 Field Field::make_child(std::string_view key, const YAML::Node &node, YAML::Mark key_mark) const {
-  return Field(*source_, node, join(path_, key), child_pattern(pattern_, key), key_mark);
+  return Field(*source_, node, join(path_, key), source_->schema->child_pattern(pattern_, key), key_mark);
 }
 
 bool Field::has(std::string_view key) const {
@@ -120,7 +119,7 @@ bool Field::has(std::string_view key) const {
 }
 
 Field Field::section(std::string_view key) const {
-  if (child_pattern(pattern_, key).empty())
+  if (source_->schema->child_pattern(pattern_, key).empty())
     throw std::logic_error("case schema has no section '" + join(pattern_, key) + "'");
   YAML::Mark key_mark = node_.IsDefined() ? node_.Mark() : key_mark_;
   if (node_.IsMap())
@@ -130,8 +129,8 @@ Field Field::section(std::string_view key) const {
 }
 
 Field Field::get(std::string_view key) const {
-  const std::string pattern = child_pattern(pattern_, key);
-  const KeySpec *spec = find_key(pattern);
+  const std::string pattern = source_->schema->child_pattern(pattern_, key);
+  const KeySpec *spec = source_->schema->find(pattern);
   if (!spec) throw std::logic_error("case schema has no key '" + join(pattern_, key) + "'");
   Field child = section(key);
   source_->consumed.insert(child.path_);
@@ -164,7 +163,7 @@ std::vector<Field> Field::entries() const {
                       "expected a name of letters, digits, '_' or '-', found '" + name + "'");
     out.push_back(make_child(name, entry.second, entry.first.Mark()));
     source_->locations[out.back().path_] = source_->locate(out.back().path_, entry.first.Mark());
-    if (find_key(out.back().pattern_)) source_->consumed.insert(out.back().path_);
+    if (source_->schema->find(out.back().pattern_)) source_->consumed.insert(out.back().path_);
   }
   return out;
 }
@@ -264,10 +263,10 @@ void check_map(CaseSource &source, const YAML::Node &map, const std::string &pat
     };
     if (!key.IsScalar()) throw CaseError(source.locate(path, key.Mark()), path, "expected a plain key name");
     if (!seen.insert(key.Scalar()).second) fail("duplicate key '" + key.Scalar() + "'");
-    const std::string child = child_pattern(pattern, key.Scalar());
+    const std::string child = source.schema->child_pattern(pattern, key.Scalar());
     if (child.empty()) {
       std::string message = "unknown key '" + key.Scalar() + "'";
-      const std::vector<std::string> options = schema_children(pattern);
+      const std::vector<std::string> options = source.schema->children(pattern);
       const std::string guess = did_you_mean(key.Scalar(), options);
       if (!guess.empty())
         message += " (did you mean '" + guess + "'?)";
@@ -275,10 +274,10 @@ void check_map(CaseSource &source, const YAML::Node &map, const std::string &pat
         message += "; expected one of " + quote_list(options);
       fail(message);
     }
-    if (find_key(child)) continue;  // a leaf: its value is checked when it is read
+    if (source.schema->find(child)) continue;  // a leaf: its value is checked when it is read
     const YAML::Node &value = entry.second;
     if (!value.IsMap()) {
-      const std::vector<std::string> options = schema_children(child);
+      const std::vector<std::string> options = source.schema->children(child);
       throw CaseError(source.locate(key_path, value.IsNull() ? key.Mark() : value.Mark()), key_path,
                       options.empty() ? "expected a map of named entries"
                                       : "expected a map with keys " + quote_list(options));
@@ -291,8 +290,8 @@ void collect_unread(const CaseSource &source, const YAML::Node &map, const std::
                     const std::string &pattern, std::vector<std::string> &unread) {
   for (const auto &entry : map) {
     const std::string key_path = path.empty() ? entry.first.Scalar() : path + "." + entry.first.Scalar();
-    const std::string child = child_pattern(pattern, entry.first.Scalar());
-    if (find_key(child)) {
+    const std::string child = source.schema->child_pattern(pattern, entry.first.Scalar());
+    if (source.schema->find(child)) {
       if (!source.consumed.count(key_path)) unread.push_back(key_path);
     } else if (entry.second.IsMap()) {
       collect_unread(source, entry.second, key_path, child, unread);

@@ -15,12 +15,15 @@
 #include <yaml-cpp/yaml.h>
 
 #include "coupling/case/case_error.hpp"
+#include "coupling/case/schema.hpp"
 #include "coupling/geometry/vec.hpp"
 
 namespace isph {
 
-/// Where the tree came from: the file and the `--set` overrides applied to it.
+/// Where the tree came from: the file and the `--set` overrides applied to it, and the schema it is
+/// read against.
 struct CaseSource {
+  const CaseSchema *schema = nullptr;
   std::string file;
   std::map<std::string, std::string> overrides;  ///< concrete key path → "path=value"
   std::set<std::string> consumed;                ///< concrete leaf paths the loader has read

@@ -26,6 +26,10 @@ double Case::smoothing_length() const {
   return isph.smoothing_ratio * std::pow(reference_volume() / min_porosity(), 1.0 / dimension);
 }
 
+double Case::neighbour_cell_size() const {
+  return 2.0 * smoothing_length() * (1.0 + 0.5 * isph.neighbour_skin);
+}
+
 int Case::layers_for_support() const {
   // A small tolerance keeps an exact multiple (2h = k d_0) at k layers.
   return static_cast<int>(std::ceil(2.0 * smoothing_length() / isph.particle_spacing - 1e-9));
@@ -78,7 +82,7 @@ void require_inside(const Field &list, const std::vector<Vec2> &points, const Bo
 
 class CaseReader {
  public:
-  CaseReader(CaseSource &source, const YAML::Node &root) : root_(source, root, "", "", root.Mark()) {}
+  CaseReader(CaseSource &source, const YAML::Node &root) : schema_(*source.schema), root_(source, root, "", "", root.Mark()) {}
 
   Case read() {
     Case c;
@@ -97,6 +101,7 @@ class CaseReader {
     read_domain(c);
     read_materials(c);
     read_isph(c);
+    read_contributed(c, schema_);
     read_regions(c);
     read_walls(c);
     read_boundaries(c);
@@ -121,8 +126,9 @@ class CaseReader {
 
   void read_materials(Case &c) {
     const Field materials = root_.section("materials");
-    if (materials.entries().size() > 8)
-      materials.fail_at_key("at most 8 materials are supported, found " + std::to_string(materials.entries().size()));
+    if (materials.entries().size() > Case::max_materials)
+      materials.fail_at_key("at most " + std::to_string(Case::max_materials) + " materials are supported, found " +
+                            std::to_string(materials.entries().size()));
     for (const Field &m : materials.entries()) {
       Material mat;
       mat.name = m.name();
@@ -266,33 +272,6 @@ class CaseReader {
     i.volume_variation = s.get("volume_variation").boolean();
     i.phi_weighted_viscosity = s.get("viscous_form").choice({"phi_weighted", "plain"}) == "phi_weighted";
 
-    const Field schemes = s.section("schemes");
-    i.schemes.HS = schemes.get("HS").boolean();
-    i.schemes.HL = schemes.get("HL").boolean();
-    i.schemes.ECS = schemes.get("ECS").boolean();
-    i.schemes.GC = schemes.get("GC").boolean();
-    i.schemes.DS = schemes.get("DS").boolean();
-    {
-      const Field relaxation = schemes.get("density_relaxation");
-      i.schemes.density_relaxation = relaxation.nonnegative();
-      if (i.schemes.density_relaxation > 0.1)
-        relaxation.fail("expected a relaxation coefficient in [0, 0.1] (0.05 already blows up the filling case), found " + relaxation.found());
-    }
-    const std::string hl = s.get("hl_normalisation").choice({"continuum", "lattice", "mps"});
-    i.hl_normalisation = hl == "continuum" ? HlNormalisation::continuum
-                         : hl == "lattice" ? HlNormalisation::lattice
-                                           : HlNormalisation::mps;
-    const Field gc = s.get("gc_min_eigenvalue");
-    i.gc_min_eigenvalue = gc.nonnegative();
-    if (i.gc_min_eigenvalue >= 1.0) gc.fail("expected an eigenvalue threshold below 1, found " + gc.found());
-    const Field ds = s.section("ds");
-    const Field ds_alpha = ds.get("alpha");
-    i.ds_alpha = ds_alpha.positive();
-    if (i.ds_alpha > 1.0) ds_alpha.fail("expected a fraction of the particle spacing in (0, 1], found " + ds_alpha.found());
-    const Field relaxation = ds.get("relaxation");
-    i.ds_relaxation = relaxation.positive();
-    if (i.ds_relaxation > 1.0) relaxation.fail("expected a relaxation in (0, 1], found " + relaxation.found());
-
     const Field fs = s.section("free_surface");
     i.free_surface.offset_dirichlet = fs.get("dirichlet").choice({"offset", "zero"}) == "offset";
     auto fraction = [](const Field &f) {
@@ -308,7 +287,12 @@ class CaseReader {
     if (i.free_surface.band_eigenvalue >= 1.0) band.fail("expected an eigenvalue threshold below 1, found " + band.found());
 
     const Field ppe = s.section("ppe");
-    i.ppe.solver = ppe.get("solver").choice({"bicgstab", "cg"});
+    const Field solver = ppe.get("solver");
+    i.ppe.solver = solver.choice({"bicgstab", "cg"});
+    if (i.ppe.solver == "cg")
+      solver.fail("cg needs a symmetric matrix, and the PPE is not symmetric: the wall pressure extrapolation "
+                  "substitutes fluid pressures into the rows next to walls, and pinned pressure levels replace rows "
+                  "but not columns (formulation §13.2, docs/architecture.md); use bicgstab");
     i.ppe.preconditioner = ppe.get("preconditioner").choice({"amg", "jacobi"});
     const Field tolerance = ppe.get("tolerance");
     i.ppe.tolerance = tolerance.positive();
@@ -318,6 +302,41 @@ class CaseReader {
     const Field rebuild = ppe.get("amg_rebuild_factor");
     i.ppe.amg_rebuild_factor = rebuild.positive();
     if (i.ppe.amg_rebuild_factor < 1.0) rebuild.fail("expected a factor >= 1, found " + rebuild.found());
+  }
+
+  /// The leaf at a dotted path below `parent` (recursive: assigning a Field would assign through
+  /// yaml-cpp's reference semantics and overwrite the tree).
+  static Field leaf(const Field &parent, const std::string &path) {
+    const std::size_t dot = path.find('.');
+    if (dot == std::string::npos) return parent.get(path);
+    return leaf(parent.section(path.substr(0, dot)), path.substr(dot + 1));
+  }
+
+  /// The keys a solver component contributed to the schema (the particle solver's schemes), read
+  /// by their declared type and range into IsphSettings::schemes.
+  void read_contributed(Case &c, const CaseSchema &schema) {
+    for (const KeySpec &k : schema.contributed()) {
+      const std::string path(k.path);
+      const Field f = leaf(root_, path);
+      if (k.type == "boolean") {
+        c.isph.schemes.set(path, f.boolean());
+      } else if (k.type == "number") {
+        const double v = f.number();
+        if (!k.range.contains(v))
+          f.fail("expected " + std::string(k.range.what) + " in " + k.range.interval() +
+                 (k.range.note.empty() ? "" : " " + std::string(k.range.note)) + ", found " + f.found());
+        c.isph.schemes.set(path, v);
+      } else if (k.type == "choice") {
+        std::vector<std::string> options;
+        for (std::size_t a = 0, b; a <= k.choices.size(); a = b + 1) {
+          b = std::min(k.choices.find('|', a), k.choices.size());
+          options.emplace_back(k.choices.substr(a, b - a));
+        }
+        c.isph.schemes.set(path, f.choice(options));
+      } else {
+        throw std::logic_error("contributed case key " + path + " has a type the loader cannot read: " + std::string(k.type));
+      }
+    }
   }
 
   void read_reference(Case &c) {
@@ -431,6 +450,21 @@ class CaseReader {
             "spacings, starting on the lattice (domain.min − lattice_origin a multiple of d_0)");
     }
 
+    // The neighbour search wraps a periodic direction onto itself: it must hold three cells of the
+    // search radius, or a particle would meet the same neighbour through two images.
+    for (int axis = 0; axis < 2; ++axis) {
+      if (!(axis == 0 ? c.periodic_x : c.periodic_y)) continue;
+      const double length = c.domain.max[axis] - c.domain.min[axis], cell = c.neighbour_cell_size();
+      if (std::floor(length / cell) < 3) {
+        std::ostringstream s;
+        s << "the periodic " << (axis == 0 ? "x" : "y") << " direction is " << length
+          << " m long, less than three neighbour cells of 2h + skin = " << cell << " m; make domain.max."
+          << (axis == 0 ? "x" : "y") << " − domain.min." << (axis == 0 ? "x" : "y") << " at least " << 3 * cell
+          << " m (or coarsen isph.particle_spacing)";
+        root_.section("domain").get("max").fail(s.str());
+      }
+    }
+
     const bool has_water = c.boundaries.inflow.has_value() ||
                            std::any_of(c.regions.begin(), c.regions.end(),
                                        [](const Region &r) { return r.kind == RegionKind::fluid; });
@@ -438,6 +472,7 @@ class CaseReader {
       root_.section("regions").fail_at_key("the case has no water: add a region of kind fluid or boundaries.inflow");
   }
 
+  const CaseSchema &schema_;
   Field root_;
 };
 
@@ -451,8 +486,10 @@ std::string read_file(const std::string &file) {
 
 }  // namespace
 
-Case load_case_from_text(const std::string &yaml, const std::string &file, const std::vector<std::string> &overrides) {
+Case load_case_from_text(const std::string &yaml, const std::string &file, const std::vector<std::string> &overrides,
+                         const CaseSchema &schema) {
   CaseSource source;
+  source.schema = &schema;
   source.file = file;
   YAML::Node root;
   try {
@@ -470,8 +507,8 @@ Case load_case_from_text(const std::string &yaml, const std::string &file, const
   return c;
 }
 
-Case load_case(const std::string &file, const std::vector<std::string> &overrides) {
-  return load_case_from_text(read_file(file), file, overrides);
+Case load_case(const std::string &file, const std::vector<std::string> &overrides, const CaseSchema &schema) {
+  return load_case_from_text(read_file(file), file, overrides, schema);
 }
 
 }  // namespace isph

@@ -1,13 +1,13 @@
 #include "coupling/case/schema.hpp"
 
 #include <algorithm>
-#include <set>
+#include <stdexcept>
 
 namespace isph {
 
-const std::vector<KeySpec> &case_schema() {
+const CaseSchema &shared_case_schema() {
   // clang-format off
-  static const std::vector<KeySpec> keys{
+  static const CaseSchema schema({
     {"name", "string", "-", "required", "case identifier, used in outputs"},
     {"description", "string", "-", "\"\"", "one line shown by `isph check`"},
     {"dimension", "integer", "-", "2", "space dimension D (2; 3-D cases are not supported yet)"},
@@ -62,16 +62,6 @@ const std::vector<KeySpec> &case_schema() {
     {"isph.probe_interval", "number", "s", "auto", "time between probe records (auto: min(0.1 s, output interval))"},
     {"isph.volume_variation", "boolean", "-", "true", "variable particle volume V_0/φ with the (1/φ)Dφ/Dt source (false: constant volume V_0, no porosity source)"},
     {"isph.viscous_form", "choice", "-", "phi_weighted", "viscous term (ν/φ)∇·(φ∇u) (phi_weighted) or ν∇²u (plain) (formulation §2.4)"},
-    {"isph.schemes.HS", "boolean", "-", "true", "higher-order source (false: plain SPH divergence)"},
-    {"isph.schemes.HL", "boolean", "-", "true", "higher-order Laplacian (false: Morris form)"},
-    {"isph.schemes.ECS", "boolean", "-", "true", "error-compensating source (false: none)"},
-    {"isph.schemes.GC", "boolean", "-", "true", "gradient correction (false: uncorrected gradient)"},
-    {"isph.schemes.DS", "boolean", "-", "true", "dynamic stabilisation (false: none)"},
-    {"isph.schemes.density_relaxation", "number", "-", "0", "γ of the density-invariance relaxation −γ ε_i/Δt added to the PPE source at full-support particles (Asai et al. 2012; 0: none); 0.01 for water entering a dry porous zone"},
-    {"isph.hl_normalisation", "choice", "-", "continuum", "HL factor C_HL: continuum (1/2), lattice (calibrated at h/d_0) or mps (1, the naive port; formulation §9.2.2)"},
-    {"isph.gc_min_eigenvalue", "number", "-", "0.3", "GC is used only where λ_min(B_i) reaches this (formulation §9.4)"},
-    {"isph.ds.alpha", "number", "-", "0.85", "DS acts on pairs closer than alpha · d_ij (formulation §9.5)"},
-    {"isph.ds.relaxation", "number", "-", "1.0", "DS relaxation ω_DS in (0, 1]"},
     {"isph.free_surface.dirichlet", "choice", "-", "offset", "surface pressure: offset (ρ (a − g)·n d_i/2, the surface half a spacing out) or zero"},
     {"isph.free_surface.eigenvalue_threshold", "number", "-", "0.75", "surface candidate if λ_min(B_i) is below this (formulation §12.4)"},
     {"isph.free_surface.shepard_threshold", "number", "-", "0.98", "… and Γ_i/Γ_lat below this"},
@@ -100,51 +90,66 @@ const std::vector<KeySpec> &case_schema() {
     {"reference.max_active_set_iterations", "integer", "-", "50", "active-set iteration limit per solve"},
     {"reference.refine_fraction", "number", "-", "0.3", "fraction of cells refined by the Kelly indicator per adaptive cycle (phreatic line and exit point always)"},
     {"reference.discharge_tolerance", "number", "-", "1.0e-4", "upstream-level search (no reservoir_level): stop when Q_in is within tolerance · q of q (§7.2)"},
-  };
+  });
   // clang-format on
-  return keys;
+  return schema;
 }
 
-const KeySpec *find_key(std::string_view pattern) {
-  for (const KeySpec &k : case_schema())
+std::string Range::interval() const {
+  auto bound = [](double v) {
+    std::string t = std::to_string(v);
+    t.erase(t.find_last_not_of('0') + 1);
+    if (!t.empty() && t.back() == '.') t.pop_back();
+    return t;
+  };
+  return std::string(min_open ? "(" : "[") + bound(min) + ", " + bound(max) + (max_open ? ")" : "]");
+}
+
+CaseSchema::CaseSchema(std::vector<KeySpec> keys) : keys_(std::move(keys)) {
+  for (const KeySpec &k : keys_) {
+    const std::string path(k.path);
+    for (std::size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', dot + 1))
+      prefixes_.insert(path.substr(0, dot));
+    prefixes_.insert(path);
+  }
+}
+
+CaseSchema CaseSchema::extended(const std::vector<KeySpec> &contributed) const {
+  std::vector<KeySpec> all = keys_;
+  for (const KeySpec &k : contributed) {
+    if (find(k.path) || has_prefix(k.path)) throw std::logic_error("case key declared twice: " + std::string(k.path));
+    all.push_back(k);
+  }
+  CaseSchema s(std::move(all));
+  s.contributed_ = contributed_;
+  s.contributed_.insert(s.contributed_.end(), contributed.begin(), contributed.end());
+  return s;
+}
+
+const KeySpec *CaseSchema::find(std::string_view pattern) const {
+  for (const KeySpec &k : keys_)
     if (k.path == pattern) return &k;
   return nullptr;
 }
 
 namespace {
-const std::set<std::string, std::less<>> &prefixes() {
-  static const std::set<std::string, std::less<>> all = [] {
-    std::set<std::string, std::less<>> s;
-    for (const KeySpec &k : case_schema()) {
-      const std::string path(k.path);
-      for (std::size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', dot + 1))
-        s.insert(path.substr(0, dot));
-      s.insert(path);
-    }
-    return s;
-  }();
-  return all;
-}
-
 std::string join(std::string_view parent, std::string_view key) {
   return parent.empty() ? std::string(key) : std::string(parent) + "." + std::string(key);
 }
 }  // namespace
 
-bool schema_has_prefix(std::string_view pattern) { return prefixes().count(pattern) > 0; }
-
-std::string child_pattern(std::string_view parent_pattern, std::string_view key) {
+std::string CaseSchema::child_pattern(std::string_view parent_pattern, std::string_view key) const {
   const std::string literal = join(parent_pattern, key);
-  if (key != "<name>" && schema_has_prefix(literal)) return literal;
+  if (key != "<name>" && has_prefix(literal)) return literal;
   const std::string named = join(parent_pattern, "<name>");
-  if (schema_has_prefix(named)) return named;
+  if (has_prefix(named)) return named;
   return {};
 }
 
-std::vector<std::string> schema_children(std::string_view parent_pattern) {
+std::vector<std::string> CaseSchema::children(std::string_view parent_pattern) const {
   std::vector<std::string> children;
   const std::string head = parent_pattern.empty() ? "" : std::string(parent_pattern) + ".";
-  for (const std::string &p : prefixes()) {
+  for (const std::string &p : prefixes_) {
     if (p.size() <= head.size() || p.compare(0, head.size(), head) != 0) continue;
     const std::string rest = p.substr(head.size());
     if (rest.find('.') == std::string::npos && rest != "<name>") children.push_back(rest);

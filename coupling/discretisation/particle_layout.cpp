@@ -7,17 +7,6 @@
 
 namespace isph {
 
-const char *to_string(ParticleKind kind) {
-  switch (kind) {
-    case ParticleKind::fluid: return "fluid";
-    case ParticleKind::wall: return "wall";
-    case ParticleKind::dummy: return "dummy";
-    case ParticleKind::skeleton: return "skeleton";
-    case ParticleKind::buffer: return "buffer";
-  }
-  return "?";
-}
-
 std::size_t ParticleLayout::count(ParticleKind k) const {
   std::size_t n = 0;
   for (ParticleKind x : kind) n += (x == k);

@@ -11,12 +11,9 @@
 #include <vector>
 
 #include "coupling/case/case.hpp"
+#include "coupling/discretisation/particle_kind.hpp"
 
 namespace isph {
-
-enum class ParticleKind : std::uint8_t { fluid = 0, wall = 1, dummy = 2, skeleton = 3, buffer = 4 };
-constexpr int particle_kind_count = 5;
-const char *to_string(ParticleKind kind);
 
 struct ParticleLayout {
   std::vector<Vec2> position;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "coupling/case/case.hpp"
+#include "isph/setup/case_schema.hpp"
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/app/exit_codes.hpp"
 #include "isph/app/setup_report.hpp"

@@ -5,9 +5,10 @@
 #include "coupling/case/case.hpp"
 #include "isph/app/check_command.hpp"
 #include "isph/app/exit_codes.hpp"
+#include "isph/app/run_command.hpp"
+#include "isph/app/schemes_command.hpp"
 #include "isph/app/seepage_command.hpp"
-#include "isph/app/version.hpp"
-#include "isph/run/simulation.hpp"
+#include "isph/build_info/build_info.hpp"
 
 namespace isph {
 
@@ -35,18 +36,16 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
   check_command->add_option("-o,--output", check.output_directory, "write OUT/initial.h5, OUT/initial.xdmf, OUT/setup.json")
       ->type_name("OUT");
 
-  std::string run_case;
-  std::vector<std::string> run_overrides;
-  RunOptions run;
+  RunCommandOptions run;
   std::string run_output, run_restart;
   CLI::App *run_command = app.add_subcommand("run", "run the ISPH simulation of a case");
-  add_case_options(*run_command, run_case, run_overrides);
+  add_case_options(*run_command, run.case_file, run.overrides);
   run_command->add_option("-o,--output", run_output, "output directory (snapshots, probes.csv, checkpoint, summary.json)")
       ->required()
       ->type_name("OUT");
   run_command->add_option("--restart", run_restart, "continue from a checkpoint (OUT/checkpoint.h5)")->type_name("CHECKPOINT");
-  run_command->add_option("--threads", run.threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
-  run_command->add_option("--progress", run.progress_seconds, "seconds between progress lines (0: none)")
+  run_command->add_option("--threads", run.run.threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  run_command->add_option("--progress", run.run.progress_seconds, "seconds between progress lines (0: none)")
       ->default_val(2.0);
   SeepageOptions seepage;
   CLI::App *seepage_command =
@@ -58,6 +57,11 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
       ->type_name("OUT")
       ->required();
 
+  bool schemes_markdown = false;
+  CLI::App *schemes_command =
+      app.add_subcommand("schemes", "list the registered schemes of the step with their citations, defaults and case keys");
+  schemes_command->add_flag("--markdown", schemes_markdown, "print the case-key table of docs/case-format.md");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {
@@ -68,11 +72,11 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
   try {
     if (*check_command) return run_check(check, out, err);
     if (*run_command) {
-      const Case c = load_case(run_case, run_overrides);
-      run.output = run_output;
-      if (!run_restart.empty()) run.restart = run_restart;
-      return run_simulation(c, run, out, err);
+      run.run.output = run_output;
+      if (!run_restart.empty()) run.run.restart = run_restart;
+      return run_run(run, out, err);
     }
+    if (*schemes_command) return list_schemes(schemes_markdown, out);
     if (*seepage_command) return run_seepage(seepage, out, err);
   } catch (const CaseError &e) {
     err << e.what() << "\n";

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "coupling/case/case.hpp"
+#include "isph/setup/case_schema.hpp"
 #include "isph/app/exit_codes.hpp"
 #include "isph/app/setup_report.hpp"
 #include "isph/io/atomic_file.hpp"

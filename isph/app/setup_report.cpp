@@ -4,7 +4,8 @@
 #include <cstdio>
 #include <string>
 
-#include "isph/app/version.hpp"
+#include "isph/build_info/build_info.hpp"
+#include "isph/projection/step_description.hpp"
 
 namespace isph {
 
@@ -59,6 +60,12 @@ void print_setup(std::ostream &out, const Case &c, const ParticleLayout &layout)
     }
   }
   out << "probes     " << c.probe_points.size() << " points, " << c.gauge_stations.size() << " gauge stations\n";
+  out << "step       (formulation §11; isph schemes lists the registered schemes)\n";
+  int number = 1;
+  for (const StageDescription &stage : describe_step(c)) {
+    out << "  " << number++ << ". " << stage.stage << " (" << stage.reference << ")\n";
+    for (const std::string &m : stage.methods) out << "       " << m << "\n";
+  }
 }
 
 nlohmann::json provenance_json(const Case &c) {
@@ -76,6 +83,9 @@ nlohmann::json setup_json(const Case &c, const ParticleLayout &layout) {
     j["particles"][to_string(static_cast<ParticleKind>(k))] = layout.count(static_cast<ParticleKind>(k));
   j["particles"]["total"] = layout.size();
   j["inflow_velocity"] = layout.inflow_velocity.norm();
+  j["step"] = nlohmann::json::array();
+  for (const StageDescription &stage : describe_step(c))
+    j["step"].push_back({{"stage", stage.stage}, {"reference", stage.reference}, {"methods", stage.methods}});
   j["materials"] = nlohmann::json::array();
   for (const Material &m : c.materials) {
     const Resistance r = at_porosity(c, m);

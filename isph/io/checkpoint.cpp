@@ -4,33 +4,18 @@
 
 #include "isph/io/atomic_file.hpp"
 #include "isph/io/hdf5_file.hpp"
+#include "isph/io/particle_fields.hpp"
 
 namespace isph {
 
 namespace {
-
-std::vector<double> flatten(const std::vector<Vec2> &v) {
-  std::vector<double> out(2 * v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    out[2 * i] = v[i].x();
-    out[2 * i + 1] = v[i].y();
-  }
-  return out;
-}
-
-std::vector<Vec2> unflatten(const std::vector<double> &v) {
-  std::vector<Vec2> out(v.size() / 2);
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec2(v[2 * i], v[2 * i + 1]);
-  return out;
-}
-
+const char *const format = "isph-checkpoint-2";  ///< 2: the whole particle field table
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c) {
   write_atomically(file, [&](const std::filesystem::path &temporary) {
     Hdf5File f(temporary, Hdf5File::Mode::create);
-    const ParticleSet<2> &p = c.particles;
-    f.set_attribute("format", std::string("isph-checkpoint-1"));
+    f.set_attribute("format", std::string(format));
     f.set_attribute("case", c.case_name);
     f.set_attribute("time", c.time);
     f.set_attribute("step", static_cast<std::int64_t>(c.step));
@@ -46,21 +31,7 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
     f.set_attribute("particle_steps", c.particle_steps);
     f.set_attribute("initial_fluid_volume", c.initial_fluid_volume);
 
-    f.write("id", p.id);
-    std::vector<std::uint8_t> kind(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) kind[i] = static_cast<std::uint8_t>(p.kind[i]);
-    f.write("kind", kind);
-    f.write("position", flatten(p.position), 2);
-    f.write("velocity", flatten(p.velocity), 2);
-    f.write("pressure", p.pressure);
-    f.write("volume", p.volume);
-    f.write("mass", p.mass);
-    f.write("volume_fraction", p.volume_fraction);
-    f.write("material", std::vector<std::int32_t>(p.material.begin(), p.material.end()));
-    f.write("free_surface", p.free_surface);
-    f.write("wall_normal", flatten(p.wall_normal), 2);
-    f.write("free_slip", p.free_slip);
-    f.write("acceleration", flatten(c.acceleration), 2);
+    write_particle_fields(f, c.particles, false, 2);
 
     const CsrMatrix &m = c.linear_solver.setup_matrix;
     f.set_attribute("solver_rows", static_cast<std::int64_t>(m.rows));
@@ -91,7 +62,8 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
 
 RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   Hdf5File f(file, Hdf5File::Mode::read);
-  if (!f.has("acceleration")) throw std::runtime_error(file.string() + ": not an isph checkpoint");
+  if (!f.has("id") || f.attribute_string("format") != format)
+    throw std::runtime_error(file.string() + ": not an isph checkpoint of format " + format);
   RunCheckpoint c;
   c.case_name = f.attribute_string("case");
   c.time = f.attribute_double("time");
@@ -108,34 +80,9 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   c.particle_steps = f.attribute_double("particle_steps");
   c.initial_fluid_volume = f.attribute_double("initial_fluid_volume");
 
-  ParticleSet<2> &p = c.particles;
+  read_particle_fields(f, c.particles, true);
   std::size_t cols = 0;
-  f.read("id", p.id, cols);
-  const std::size_t n = p.id.size();
-  std::vector<std::uint64_t> ids = p.id;
-  p.resize(n);
-  p.id = ids;
-  std::vector<std::uint8_t> kind;
-  f.read("kind", kind, cols);
-  for (std::size_t i = 0; i < n; ++i) p.kind[i] = static_cast<ParticleKind>(kind[i]);
   std::vector<double> buffer;
-  f.read("position", buffer, cols);
-  p.position = unflatten(buffer);
-  f.read("velocity", buffer, cols);
-  p.velocity = unflatten(buffer);
-  f.read("pressure", p.pressure, cols);
-  f.read("volume", p.volume, cols);
-  f.read("mass", p.mass, cols);
-  f.read("volume_fraction", p.volume_fraction, cols);
-  std::vector<std::int32_t> material;
-  f.read("material", material, cols);
-  p.material.assign(material.begin(), material.end());
-  f.read("free_surface", p.free_surface, cols);
-  f.read("wall_normal", buffer, cols);
-  p.wall_normal = unflatten(buffer);
-  f.read("free_slip", p.free_slip, cols);
-  f.read("acceleration", buffer, cols);
-  c.acceleration = unflatten(buffer);
 
   CsrMatrix &m = c.linear_solver.setup_matrix;
   m.rows = static_cast<int>(f.attribute_int("solver_rows"));

@@ -13,11 +13,10 @@ namespace isph {
 
 struct RunCheckpoint {
   std::string case_name;
-  ParticleSet<2> particles;
+  ParticleSet<2> particles;  ///< every field of the table
   // solver
   double time = 0.0;
   long step = 0;
-  std::vector<Vec2> acceleration;
   LinearSolverState linear_solver;
   // run driver
   double next_output = 0.0, next_probe = 0.0, next_checkpoint = 0.0;

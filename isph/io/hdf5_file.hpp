@@ -27,6 +27,7 @@ class Hdf5File {
   void read(const std::string &name, std::vector<std::int32_t> &data, std::size_t &cols) const;
   void read(const std::string &name, std::vector<std::uint8_t> &data, std::size_t &cols) const;
   bool has(const std::string &name) const;
+  const std::filesystem::path &path() const { return path_; }
 
   void set_attribute(const std::string &name, double value);
   void set_attribute(const std::string &name, std::int64_t value);

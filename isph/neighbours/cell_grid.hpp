@@ -20,8 +20,8 @@ class CellGrid {
       : origin_(domain.min), periodic_(periodic), period_(domain.extent()) {
     for (int d = 0; d < dim; ++d) {
       cells_[d] = std::max(1L, static_cast<long>(std::floor(period_[d] / cell_size)));
-      if (periodic_[d] && cells_[d] < 3)
-        throw std::invalid_argument("a periodic direction must be at least three search radii long");
+      if (periodic_[d] && cells_[d] < 3)  // validated with the case (domain.max)
+        throw std::logic_error("a periodic direction must be at least three search radii long");
       cell_size_[d] = period_[d] / static_cast<double>(cells_[d]);
     }
     // Morton codes of indices below 2^bits fill [0, 2^(bits·dim)).
@@ -33,11 +33,13 @@ class CellGrid {
   }
 
   const std::array<long, dim> &cells() const { return cells_; }
+  double cell_size(int d) const { return cell_size_[d]; }
   bool periodic(int d) const { return periodic_[d]; }
   /// Number of distinct keys (keys are in [0, key_count)).
   std::uint64_t key_count() const { return max_key_; }
 
-  /// Cell indices of a point, clamped into the grid (points are checked against the domain elsewhere).
+  /// Cell indices of a point, clamped into the grid: moving particles are kept inside the domain by
+  /// the state check after every step (diagnostics/state_check.hpp).
   std::array<long, dim> cell_of(const Vec<dim> &x) const {
     std::array<long, dim> c;
     for (int d = 0; d < dim; ++d) {

@@ -30,44 +30,17 @@ void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<
                                const std::vector<std::uint8_t> &wanted, double radius,
                                const std::vector<std::uint8_t> *candidate) {
   const std::size_t n = position.size();
-  // Counting sort by cell key.
-  key_.resize(n);
-  cell_.resize(n);
-  auto &key = key_;
-  auto &cell = cell_;
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = grid.cell_of(position[i]);
-    key[i] = grid.key_of_cell(cell[i]);
-  }
-  auto &cell_begin = cell_begin_;
-  cell_begin.assign(grid.key_count() + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_begin[key[i] + 1];
-  for (std::size_t k = 0; k < grid.key_count(); ++k) cell_begin[k + 1] += cell_begin[k];
-  order_.resize(n);
-  fill_.assign(cell_begin.begin(), cell_begin.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[fill_[key[i]]++] = static_cast<std::uint32_t>(i);
-
+  cells_.build(grid, position);
   const auto cells_around = stencil<dim>();
   const double r2 = radius * radius;
   auto visit = [&](std::size_t i, auto &&emit) {
     for (const auto &offset : cells_around) {
-      std::array<long, dim> c;
-      bool inside = true;
-      for (int d = 0; d < dim; ++d) {
-        c[d] = cell[i][d] + offset[d];
-        if (grid.periodic(d))
-          c[d] = (c[d] + grid.cells()[d]) % grid.cells()[d];
-        else if (c[d] < 0 || c[d] >= grid.cells()[d])
-          inside = false;
-      }
-      if (!inside) continue;
-      const std::uint64_t k = grid.key_of_cell(c);
-      for (std::uint64_t s = cell_begin[k]; s < cell_begin[k + 1]; ++s) {
-        const std::uint32_t j = order_[s];
-        if (j == i || (candidate && !(*candidate)[j])) continue;
+      std::array<long, dim> c = cells_.cell(i);
+      for (int d = 0; d < dim; ++d) c[d] += offset[d];
+      cells_.for_each_in_cell(grid, c, [&](std::uint32_t j) {
+        if (j == i || (candidate && !(*candidate)[j])) return;
         if (grid.displacement(position[i], position[j]).squaredNorm() < r2) emit(j);
-      }
+      });
     }
   };
 

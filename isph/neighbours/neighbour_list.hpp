@@ -9,13 +9,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "isph/neighbours/cell_grid.hpp"
+#include "isph/neighbours/cell_index.hpp"
 
 namespace isph {
-
-/// Particle loops run in parallel only above this size: below it the fork/join of an OpenMP
-/// region costs more than the loop (and much more when a core is shared).
-constexpr std::size_t parallel_threshold = 4096;
 
 template <int dim>
 class NeighbourList {
@@ -32,7 +28,7 @@ class NeighbourList {
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
 
   /// The particle order by cell key (stable): the permutation a physical re-sort applies.
-  const std::vector<std::uint32_t> &cell_order() const { return order_; }
+  const std::vector<std::uint32_t> &cell_order() const { return cells_.order(); }
 
   /// Largest displacement since the build, for the skin test.
   double max_displacement(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position) const;
@@ -40,19 +36,8 @@ class NeighbourList {
  private:
   std::vector<std::uint64_t> offsets_;
   std::vector<std::uint32_t> indices_;
-  std::vector<std::uint32_t> order_;
   std::vector<Vec<dim>> built_at_;
-  // work arrays kept between builds (no reallocation, no page faults per step)
-  std::vector<std::uint64_t> key_, cell_begin_, fill_;
-  std::vector<std::array<long, dim>> cell_;
+  CellIndex<dim> cells_;  ///< kept between builds (no reallocation, no page faults per step)
 };
-
-/// Applies `order` (new index k takes old index order[k]) to a per-particle array.
-template <typename T>
-void permute(std::vector<T> &values, const std::vector<std::uint32_t> &order) {
-  std::vector<T> sorted(values.size());
-  for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = values[order[k]];
-  values.swap(sorted);
-}
 
 }  // namespace isph

@@ -18,9 +18,13 @@ struct RunOptions {
   double progress_seconds = 2.0;  ///< wall time between progress lines (<= 0: none)
 };
 
-/// Returns the process exit code: 0 done, 3 the run failed (diagnosis on err, last checkpoint
-/// kept), 130 interrupted (checkpoint written). Throws CaseError for a checkpoint that does not
-/// fit the case.
-int run_simulation(const Case &c, const RunOptions &options, std::ostream &out, std::ostream &err);
+enum class RunOutcome {
+  completed,
+  failed,       ///< a step failed: diagnosis on err, last checkpoint kept, failed state in OUT/failure.h5
+  interrupted,  ///< SIGINT/SIGTERM: checkpoint written
+};
+
+/// Throws CaseError for a checkpoint that does not fit the case.
+RunOutcome run_simulation(const Case &c, const RunOptions &options, std::ostream &out, std::ostream &err);
 
 }  // namespace isph

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "coupling/case/case.hpp"
+#include "isph/setup/case_schema.hpp"
 
 namespace isph {
 namespace {
@@ -66,8 +67,8 @@ TEST(Overrides, ChangeTheNamedKeyOnly) {
   EXPECT_DOUBLE_EQ(c.isph.particle_spacing, 0.04);
   EXPECT_DOUBLE_EQ(c.materials[0].porosity, 0.45);
   EXPECT_DOUBLE_EQ(c.regions[0].polygon.vertices()[2].y(), 0.8);
-  EXPECT_FALSE(c.isph.schemes.DS);
-  EXPECT_TRUE(c.isph.schemes.HS);
+  EXPECT_FALSE(c.isph.schemes.boolean("isph.schemes.DS"));
+  EXPECT_TRUE(c.isph.schemes.boolean("isph.schemes.HS"));
   EXPECT_DOUBLE_EQ(c.isph.dt_max, base.isph.dt_max);
   EXPECT_DOUBLE_EQ(c.materials[0].d50, base.materials[0].d50);
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "coupling/case/case.hpp"
+#include "isph/setup/case_schema.hpp"
 
 namespace isph {
 namespace {

@@ -11,6 +11,8 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/case/schema.hpp"
+#include "isph/schemes/registry.hpp"
+#include "isph/setup/case_schema.hpp"
 
 namespace isph {
 namespace {
@@ -37,7 +39,7 @@ TEST(Schema, DocumentedKeysEqualAcceptedKeys) {
   const std::map<std::string, std::string> documented = documented_keys();
   ASSERT_FALSE(documented.empty()) << "no key table found in docs/case-format.md";
   std::set<std::string> accepted, docs;
-  for (const KeySpec &k : case_schema()) accepted.insert(std::string(k.path));
+  for (const KeySpec &k : case_schema().keys()) accepted.insert(std::string(k.path));
   for (const auto &[key, _] : documented) docs.insert(key);
   std::vector<std::string> undocumented, unknown;
   std::set_difference(accepted.begin(), accepted.end(), docs.begin(), docs.end(), std::back_inserter(undocumented));
@@ -48,7 +50,7 @@ TEST(Schema, DocumentedKeysEqualAcceptedKeys) {
 
 TEST(Schema, DocumentedDefaultsEqualTheParserDefaults) {
   const std::map<std::string, std::string> documented = documented_keys();
-  for (const KeySpec &k : case_schema()) {
+  for (const KeySpec &k : case_schema().keys()) {
     const auto it = documented.find(std::string(k.path));
     if (it == documented.end()) continue;  // reported by the test above
     // The docs write defaults as code: `0.2`.
@@ -66,25 +68,38 @@ TEST(Schema, EveryKeyOfTheSchemaIsReadWhenPresent) {
   ASSERT_NO_THROW(c = load_case(file));
   std::ifstream in(file);
   std::string text((std::istreambuf_iterator<char>(in)), {});
-  for (const KeySpec &k : case_schema()) {
+  for (const KeySpec &k : case_schema().keys()) {
     // Every leaf name appears in the file (a cheap guard that the file covers the schema).
     std::string leaf(k.path.substr(k.path.rfind('.') == std::string_view::npos ? 0 : k.path.rfind('.') + 1));
     if (leaf == "<name>") continue;
     EXPECT_THAT(text, testing::HasSubstr(leaf + ":")) << k.path;
   }
   EXPECT_EQ(c.walls.size(), 1u);
-  EXPECT_FALSE(c.isph.schemes.DS);
+  EXPECT_FALSE(c.isph.schemes.boolean("isph.schemes.DS"));
+  EXPECT_EQ(c.isph.schemes.number("isph.ds.alpha"), 0.8);
+  EXPECT_EQ(c.isph.schemes.choice("isph.hl_normalisation"), "lattice");
   EXPECT_EQ(c.isph.ppe.solver, "bicgstab");
   EXPECT_EQ(c.reference.degree, 1);
 }
 
 TEST(Schema, PatternsResolve) {
-  EXPECT_EQ(child_pattern("", "materials"), "materials");
-  EXPECT_EQ(child_pattern("materials", "gravel"), "materials.<name>");
-  EXPECT_EQ(child_pattern("materials.<name>", "porosity"), "materials.<name>.porosity");
-  EXPECT_EQ(child_pattern("isph", "nonsense"), "");
-  EXPECT_NE(find_key("isph.schemes.HL"), nullptr);
-  EXPECT_THAT(schema_children("isph.schemes"), testing::UnorderedElementsAre("HS", "HL", "ECS", "GC", "DS", "density_relaxation"));
+  const CaseSchema &schema = case_schema();
+  EXPECT_EQ(schema.child_pattern("", "materials"), "materials");
+  EXPECT_EQ(schema.child_pattern("materials", "gravel"), "materials.<name>");
+  EXPECT_EQ(schema.child_pattern("materials.<name>", "porosity"), "materials.<name>.porosity");
+  EXPECT_EQ(schema.child_pattern("isph", "nonsense"), "");
+  EXPECT_NE(schema.find("isph.schemes.HL"), nullptr);
+  EXPECT_THAT(schema.children("isph.schemes"), testing::UnorderedElementsAre("HS", "HL", "ECS", "GC", "DS", "density_relaxation"));
+}
+
+// The scheme keys come from the registry, not from the shared table: the shared schema alone
+// does not know them, and every registered scheme's keys are accepted.
+TEST(Schema, SchemeKeysComeFromTheRegistry) {
+  EXPECT_EQ(shared_case_schema().find("isph.schemes.HL"), nullptr);
+  EXPECT_FALSE(shared_case_schema().has_prefix("isph.schemes"));
+  for (const SchemeEntry &e : scheme_registry())
+    for (const KeySpec &k : e.info.keys) EXPECT_NE(case_schema().find(k.path), nullptr) << k.path;
+  EXPECT_EQ(case_schema().contributed().size(), scheme_case_keys().size());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "coupling/discretisation/particle_layout.hpp"
+#include "isph/setup/case_schema.hpp"
 
 namespace isph {
 namespace {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "coupling/discretisation/zone_mesh.hpp"
+#include "isph/setup/case_schema.hpp"
 
 namespace isph {
 namespace {

@@ -21,6 +21,7 @@
 #include "reference/dupuit.hpp"
 
 #include "reference/seepage_problem.hpp"
+#include "isph/setup/case_schema.hpp"
 
 namespace isph::reference {
 namespace {

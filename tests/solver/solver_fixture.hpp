@@ -6,7 +6,8 @@
 #include "coupling/case/case.hpp"
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/setup/initial_particles.hpp"
-#include "isph/solver/isph_solver.hpp"
+#include "isph/projection/isph_solver.hpp"
+#include "isph/setup/case_schema.hpp"
 
 namespace isph::testing_support {
 

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "isph/kernel/wendland.hpp"
-#include "isph/solver/lattice_reference.hpp"
+#include "isph/kernel/lattice_sums.hpp"
 
 namespace isph {
 namespace {

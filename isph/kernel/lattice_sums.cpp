@@ -1,4 +1,4 @@
-#include "isph/solver/lattice_reference.hpp"
+#include "isph/kernel/lattice_sums.hpp"
 
 #include <cmath>
 

@@ -1,0 +1,46 @@
+#pragma once
+// Particles bucketed by the cell grid: a stable counting sort of the particles by cell key, so the
+// particles of one cell are a contiguous range of `order()`. The neighbour list is built from it,
+// and probes use one built at the current positions to find the particles near a point.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "isph/neighbours/cell_grid.hpp"
+
+namespace isph {
+
+/// Particle loops run in parallel only above this size: below it the fork/join of an OpenMP
+/// region costs more than the loop (and much more when a core is shared).
+constexpr std::size_t parallel_threshold = 4096;
+
+template <int dim>
+class CellIndex {
+ public:
+  void build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position);
+
+  /// Cell indices of particle i at the build.
+  const std::array<long, dim> &cell(std::size_t i) const { return cell_[i]; }
+  /// The particle order by cell key (stable): the permutation a physical re-sort applies.
+  const std::vector<std::uint32_t> &order() const { return order_; }
+  /// Calls f(j) for every particle j in the cell with the given indices (none if outside a
+  /// non-periodic grid; wrapped in periodic directions), in ascending position of `order()`.
+  template <typename F>
+  void for_each_in_cell(const CellGrid<dim> &grid, std::array<long, dim> c, F &&f) const {
+    for (int d = 0; d < dim; ++d) {
+      if (grid.periodic(d))
+        c[d] = ((c[d] % grid.cells()[d]) + grid.cells()[d]) % grid.cells()[d];
+      else if (c[d] < 0 || c[d] >= grid.cells()[d])
+        return;
+    }
+    const std::uint64_t k = grid.key_of_cell(c);
+    for (std::uint64_t s = cell_begin_[k]; s < cell_begin_[k + 1]; ++s) f(order_[s]);
+  }
+
+ private:
+  std::vector<std::uint64_t> key_, cell_begin_, fill_;
+  std::vector<std::array<long, dim>> cell_;
+  std::vector<std::uint32_t> order_;
+};
+
+}  // namespace isph

@@ -1,0 +1,66 @@
+#include "isph/operators/kernel_sums.hpp"
+
+#include <limits>
+
+#include "isph/boundaries/wall_extrapolation.hpp"
+#include "isph/boundaries/wall_mirror.hpp"
+#include "isph/neighbours/pair_loop.hpp"
+
+namespace isph {
+
+template <int dim>
+void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
+                         const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
+                         KernelSums<dim> &sums) {
+  const std::size_t n = p.size();
+  const auto &x = p.position;
+  const auto &V = p.volume;
+  const auto &kernel = context.kernel;
+  sums.shepard.assign(n, 0.0);
+  sums.correction.assign(n, Tensor<dim>::Identity());
+  sums.lambda_min.assign(n, 1.0);
+  sums.normal.assign(n, Vec<dim>::Zero());
+  sums.neighbour_count.assign(n, 0);
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    double gamma = V[i] * kernel.W(0.0);
+    Tensor<dim> B = Tensor<dim>::Zero();
+    Vec<dim> inward = Vec<dim>::Zero();
+    int count = 0;
+    double nearest_wall = std::numeric_limits<double>::infinity();
+    std::uint32_t wall = 0;
+    for_each_pair(i, neighbours, context.grid, x, kernel.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
+      if (p.kind[j] == ParticleKind::skeleton) return;
+      ++count;
+      gamma += V[j] * kernel.W(d);
+      B += (V[j] * kernel.F_over_r(d)) * r * r.transpose();  // V_j F r e ⊗ e = V_j (F/r) r ⊗ r
+      if (p.kind[j] == ParticleKind::fluid)
+        inward += V[j] * kernel.F_over_r(d) * r;
+      else if (is_boundary(p.kind[j]) && d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0)
+        nearest_wall = d, wall = j;
+    });
+    if (std::isfinite(nearest_wall)) add_mirror_images(context, neighbours, p, i, wall, inward);
+    sums.shepard[i] = gamma;
+    sums.neighbour_count[i] = count;
+    sums.lambda_min[i] = smallest_eigenvalue<dim>(B);
+    sums.correction[i] = gradient_correction(B, sums.lambda_min[i]);
+    const double norm = inward.norm();
+    sums.normal[i] = norm > 0.0 ? Vec<dim>(-inward / norm) : Vec<dim>::Zero();
+  }
+}
+
+template <int dim>
+void density_deviation(const KernelSums<dim> &sums, const ParticleSet<dim> &p, const LatticeTable &lattice,
+                       std::vector<double> &deviation) {
+  deviation.assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == ParticleKind::fluid) deviation[i] = sums.shepard[i] / lattice.shepard(p.volume_fraction[i]) - 1.0;
+}
+
+template void compute_kernel_sums(const StepContext<2> &, const NeighbourList<2> &, const ParticleSet<2> &,
+                                  const GradientCorrection<2> &, KernelSums<2> &);
+template void density_deviation(const KernelSums<2> &, const ParticleSet<2> &, const LatticeTable &,
+                                std::vector<double> &);
+
+}  // namespace isph

@@ -1,0 +1,48 @@
+#pragma once
+// The kernel sums of a position state (formulation §9.4, §12): for every fluid particle the
+// Shepard sum Γ_i = Σ_j V_j W_ij (self included, skeleton excluded), the GC matrix
+// B_i = Σ_j V_j F_ij r_ij e_ij ⊗ e_ij (≈ I inside the fluid) with its smallest eigenvalue, the
+// gradient correction L_i the GC scheme makes of it, the outward surface normal −Σ V F e/|·| (walls
+// as mirrors, boundaries/wall_mirror.hpp) and the number of neighbours within the support.
+// λ_min(B_i) is also the free-surface indicator (formulation §12.3): computed once per state.
+#include <functional>
+#include <vector>
+
+#include "isph/kernel/lattice_table.hpp"
+#include "isph/neighbours/neighbour_list.hpp"
+#include "isph/operators/tensor.hpp"
+#include "isph/particles/particle_set.hpp"
+#include "isph/step/step_context.hpp"
+
+namespace isph {
+
+/// λ_min(B_i) from which particle i's kernel support counts as complete: a full lattice stencil has
+/// λ_min(B) = B_xx = 0.96–1.0 (formulation §6.4), one cut by the free surface falls towards 0.5.
+/// Only complete supports measure compression (density relaxation, the volume by density).
+constexpr double full_support_eigenvalue = 0.9;
+
+template <int dim>
+struct KernelSums {
+  std::vector<double> shepard;             ///< Γ_i
+  std::vector<Tensor<dim>> correction;     ///< L_i (I where GC does not apply)
+  std::vector<double> lambda_min;          ///< λ_min(B_i)
+  std::vector<int> neighbour_count;        ///< non-skeleton neighbours within the support
+  std::vector<Vec<dim>> normal;            ///< outward unit normal (0 where undefined)
+};
+
+/// L_i from B_i and λ_min(B_i): the gradient correction of the active GC scheme, or I.
+template <int dim>
+using GradientCorrection = std::function<Tensor<dim>(const Tensor<dim> &B, double lambda_min)>;
+
+template <int dim>
+void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
+                         const ParticleSet<dim> &particles, const GradientCorrection<dim> &correction,
+                         KernelSums<dim> &sums);
+
+/// The relative density deviation ε_i = Γ_i/Γ_lat(φ_i) − 1 of every fluid particle (0 elsewhere;
+/// formulation §8.4).
+template <int dim>
+void density_deviation(const KernelSums<dim> &sums, const ParticleSet<dim> &particles, const LatticeTable &lattice,
+                       std::vector<double> &deviation);
+
+}  // namespace isph

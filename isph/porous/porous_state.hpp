@@ -1,0 +1,32 @@
+#pragma once
+// The porous state of every fluid particle at the current positions (formulation §4, §5, §3.2,
+// §3.6, §10.1), by summation over the fixed skeleton points j (solid fraction φ_p,j, volume V_s,j):
+//
+//   φ_i     = 1 − (1/Γ_s) Σ_j φ_p,j V_s,j W_ij                     (Eq. 7, lattice-normalised)
+//   Dφ/Dt_i = (1/Γ_s) Σ_j φ_p,j V_s,j W'(r_ij) (r_ij·u_i)/r_ij      (Eq. 17; the skeleton is at rest)
+//   V_i = V_0/φ_i,  m_i = ρ_0 V_i = m_0/φ_i                        (Eq. 8; V_0 without volume variation)
+//
+// and the drag coefficients c1, c2 of formulation §3.2 at the local φ_i, with the grain size and
+// the closure of each material weighted by its skeleton share in the kernel (formulation §3.6).
+#include <vector>
+
+#include "isph/neighbours/neighbour_list.hpp"
+#include "isph/particles/particle_set.hpp"
+#include "isph/step/step_context.hpp"
+
+namespace isph {
+
+/// Per particle (zero except for fluid particles near the skeleton).
+struct PorousRates {
+  std::vector<double> phi_rate;  ///< Dφ/Dt [1/s]
+  std::vector<double> drag_c1;   ///< linear drag coefficient c1 [1/s]
+  std::vector<double> drag_c2;   ///< quadratic drag coefficient c2 [1/m]
+};
+
+/// Writes φ, V, m and the material of the fluid particles and `rates`; `u` is the velocity the
+/// particles move with (it enters Dφ/Dt only). `skeleton` lists each fluid particle's skeleton points.
+template <int dim>
+void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<dim> &skeleton,
+                           const std::vector<Vec<dim>> &u, ParticleSet<dim> &particles, PorousRates &rates);
+
+}  // namespace isph

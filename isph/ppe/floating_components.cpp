@@ -1,0 +1,54 @@
+// Floating pressure levels. A group of interior particles that never sees a known pressure — the
+// whole fluid of a closed or periodic box, or a pocket the surface detection missed — has a
+// pure-Neumann block: singular. Each such group gets its pressure level fixed at its first particle
+// (p = 0 there, identity row), and loses the source terms only a free surface lets it satisfy
+// (PpeSource::open_only: a closed body cannot change its volume).
+#include "isph/ppe/pressure_equation.hpp"
+
+namespace isph {
+
+template <int dim>
+void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
+  const int rows = matrix_.rows;
+  std::vector<std::uint8_t> reached(anchored_);
+  std::vector<int> queue;
+  for (int r = 0; r < rows; ++r)
+    if (reached[r]) queue.push_back(r);
+  // The pattern is structurally symmetric (a wall links i to f and f back to i), so following
+  // columns from the anchored rows finds everything they determine.
+  auto flood = [&] {
+    while (!queue.empty()) {
+      const int r = queue.back();
+      queue.pop_back();
+      for (int k = matrix_.row_offsets[r]; k < matrix_.row_offsets[r + 1]; ++k) {
+        const int c = matrix_.columns[k];
+        if (!reached[c]) {
+          reached[c] = 1;
+          queue.push_back(c);
+        }
+      }
+    }
+  };
+  flood();
+  // Remove the open-only part of the source as it was added: −V_i (ρ_0/Δt) (1 + Δt c_i) S_i.
+  const double rho0 = context_.rho0, dt = v.state.dt;
+  for (int r = 0; r < rows; ++r)
+    if (!reached[r]) {
+      const std::uint32_t i = particle_of_row_[r];
+      rhs_[r] += v.particles.volume[i] * (rho0 / dt) * v.state.source.open_only[i] * v.state.prediction.drag_factor[i];
+    }
+  for (int r = 0; r < rows; ++r) {
+    if (reached[r]) continue;
+    for (int k = matrix_.row_offsets[r]; k < matrix_.row_offsets[r + 1]; ++k)
+      matrix_.values[k] = matrix_.columns[k] == r ? identity_scale_ : 0.0;
+    rhs_[r] = 0.0;
+    solution_[r] = 0.0;
+    reached[r] = 1;
+    queue.push_back(r);
+    flood();
+  }
+}
+
+template void PressureEquation<2>::pin_floating_components(const StepView<2> &);
+
+}  // namespace isph

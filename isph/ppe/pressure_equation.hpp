@@ -1,0 +1,76 @@
+#pragma once
+// The PPE (formulation §8.2, §8.5), one row per fluid particle, assembled row by row into CSR:
+//
+//     Σ_j c_ij (p_i − p_j) = −V_i (ρ_0/Δt) (1 + Δt c_i) RHS_i ,   c_ij = V_i V_j g(r_ij)  (ppe/laplacian.hpp),
+//
+// i.e. the Laplacian equation multiplied by −V_i (symmetric in the fluid–fluid part), with the drag
+// factor of the drag-consistent projection (porous/drag.hpp) on the source. Neighbours with known
+// pressure move to the right-hand side: surface particles (p_s) and the hydrostatic offsets β_b of
+// boundary particles, whose unknown part Σ ω_bf p_f is substituted into the row (so rows near walls
+// reach one support further and the matrix is not symmetric: BiCGSTAB, not CG). Surface, isolated
+// and band particles keep identity rows, so the dimension does not change with the surface.
+//
+// First-moment consistency [derived]: where the stencil is one-sided (under the free surface, at
+// irregular particles and interfaces) Σ_j c_ij (p_j − p_i) of a linear field is m_i·∇p with
+// m_i = Σ_j V_j c_ij r_ij, not 0. Subtracting m_i·∇p with the steady-state gradient of the momentum
+// equation, ρ_0 (g + a_drag), makes hydrostatic pressure (and the pressure of uniform seepage) an
+// exact discrete solution. The particle's own acceleration is not used: fed back through this term,
+// a spurious acceleration at an interface amplifies itself.
+#include <cstdint>
+#include <vector>
+
+#include "isph/ppe/csr_matrix.hpp"
+#include "isph/ppe/laplacian.hpp"
+#include "isph/step/step_state.hpp"
+
+namespace isph {
+
+template <int dim>
+class PressureEquation {
+ public:
+  /// A row whose own net coefficient is below this fraction of its diagonal has no equation: a
+  /// particle whose only pressure neighbours are walls extrapolating from itself (one that slipped
+  /// into a wall, or a lone particle on it). It gets p = 0, like a splash.
+  static constexpr double no_equation_fraction = 1e-12;
+
+  PressureEquation(const StepContext<dim> &context, const LaplacianCoefficient<dim> &laplacian);
+
+  /// Assembles the system of the predicted state; the initial guess is p^k (warm start).
+  void assemble(const StepView<dim> &view);
+
+  const CsrMatrix &matrix() const { return matrix_; }
+  const std::vector<double> &rhs() const { return rhs_; }
+  std::vector<double> &solution() { return solution_; }
+  /// Writes the solution to the fluid particles' pressures.
+  void scatter_solution(std::vector<double> &pressure) const;
+
+ private:
+  /// Per-thread assembly buffers, kept between steps so that their memory is reused (fresh
+  /// allocations of this size cost page faults comparable to the assembly itself).
+  struct RowBuffer {
+    std::vector<int> columns, lengths, slot, touched;
+    std::vector<double> values, value;
+    std::vector<std::pair<int, double>> entries;
+    void add(int column, double v);
+    void finish_row();  ///< appends the row, sorted by column (a canonical row, as Eigen and hypre prefer)
+  };
+
+  void number_rows(const ParticleSet<dim> &particles);
+  void assemble_block(const StepView<dim> &view, int first, int last, RowBuffer &buffer);
+  void assemble_interior_row(const StepView<dim> &view, int row, RowBuffer &buffer);
+  void make_identity_row(int row, double pressure, RowBuffer &buffer);
+  void concatenate(const std::vector<int> &block_first, int thread, const RowBuffer &buffer);
+  void pin_floating_components(const StepView<dim> &view);
+
+  const StepContext<dim> &context_;
+  LaplacianCoefficient<dim> laplacian_;
+  double identity_scale_;  ///< diagonal of identity rows: V_0² Σ_lattice c_ij/V_j, like an interior row's
+  std::vector<int> row_of_;
+  std::vector<std::uint32_t> particle_of_row_;
+  CsrMatrix matrix_;
+  std::vector<double> rhs_, solution_;
+  std::vector<std::uint8_t> anchored_;  ///< the row sees a known pressure (directly or via a wall)
+  std::vector<RowBuffer> buffers_;
+};
+
+}  // namespace isph

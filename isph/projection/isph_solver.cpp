@@ -1,0 +1,165 @@
+#include "isph/projection/isph_solver.hpp"
+
+#include <sstream>
+
+#include "isph/diagnostics/divergence_error.hpp"
+#include "isph/diagnostics/state_check.hpp"
+#include "isph/diagnostics/volumes.hpp"
+#include "isph/free_surface/free_surface.hpp"
+#include "isph/projection/corrector.hpp"
+#include "isph/projection/move_particles.hpp"
+#include "isph/projection/predictor.hpp"
+#include "isph/projection/time_step.hpp"
+#include "isph/step/stopwatch.hpp"
+
+namespace isph {
+
+namespace {
+
+template <int dim>
+LaplacianCoefficient<dim> laplacian_of(const SchemeSet<dim> &schemes, const StepContext<dim> &context) {
+  const Scheme<dim> *hl = schemes.only(SchemeRole::laplacian);
+  return hl ? hl->laplacian(context) : LaplacianCoefficient<dim>::morris(context.kernel);
+}
+
+template <int dim>
+GradientCorrection<dim> gradient_correction_of(const SchemeSet<dim> &schemes) {
+  if (const Scheme<dim> *gc = schemes.only(SchemeRole::gradient_correction))
+    return [gc](const Tensor<dim> &B, double lambda_min) { return gc->correction(B, lambda_min); };
+  return [](const Tensor<dim> &, double) -> Tensor<dim> { return Tensor<dim>::Identity(); };
+}
+
+LinearSolverSettings linear_solver_settings(const PpeSettings &ppe) {
+  LinearSolverSettings s;
+  s.method = ppe.solver;
+  s.preconditioner = ppe.preconditioner;
+  s.tolerance = ppe.tolerance;
+  s.max_iterations = ppe.max_iterations;
+  s.amg_rebuild_factor = ppe.amg_rebuild_factor;
+  return s;
+}
+
+}  // namespace
+
+template <int dim>
+IsphSolver<dim>::IsphSolver(const Case &c, ParticleSet<dim> particles)
+    : case_(c),
+      context_(c),
+      schemes_(c.isph.schemes, context_),
+      gradient_correction_(gradient_correction_of(schemes_)),
+      pressure_equation_(context_, laplacian_of(schemes_, context_)),
+      linear_solver_(make_linear_solver(linear_solver_settings(c.isph.ppe))),
+      particles_(std::move(particles)) {
+  neighbours_.update(context_, particles_, false);
+  evaluate_porous_state(context_, neighbours_.skeleton(), particles_.velocity, particles_, state_.porous);
+  neighbours_.force_rebuild();  // the first step builds its lists as a restart does
+  next_dt_ = stable_time_step(context_, particles_);
+}
+
+// ---------------------------------------------------------------------------------------------
+// One step k → k+1 (formulation §11).
+// ---------------------------------------------------------------------------------------------
+template <int dim>
+StepReport IsphSolver<dim>::advance() {
+  StepReport report;
+  const StepView<dim> v = view();
+  StepState<dim> &s = state_;
+  s.dt = report.dt = next_dt_;
+  update_neighbours(step_ % case_.isph.reorder_interval == 0, report);  // 1. neighbours at r^k
+  {
+    Stopwatch pairs(report.t_pairs);
+    // 2.–3. State k: porous state, walls (with the ghost velocities of the viscous term), kernel
+    // sums, the ECS inputs ε^k and what the schemes take from state k.
+    evaluate_state(particles_.velocity, particles_.velocity, true);
+    density_deviation(s.sums, particles_, context_.lattice, s.deviation_k);
+    schemes_.for_all([&](Scheme<dim> &scheme) { scheme.at_state_k(v); });
+    predict(context_, neighbours_.all(), s.porous, s.walls, s.dt, particles_, s.prediction);  // 4. predictor
+  }
+  update_neighbours(false, report);  // 5. state *: neighbours at r*, ...
+  {
+    Stopwatch pairs(report.t_pairs);
+    // ... the porous state with the velocity of the particles' motion, u^k, not u* [derived]:
+    // u* − u^k = Δt a* is the part the pressure is about to cancel (gravity at rest), and counting
+    // it as motion into the medium makes the source demand an expansion at every porosity interface
+    // of a fluid at rest (measured: a 50 % pressure spike above a porous layer at the first step; a
+    // (1/φ)∇·(φ∇p) Laplacian fixes the statics but grows unstable at the interface within 2 s). The
+    // same split as at walls (boundaries/wall_extrapolation.hpp).
+    evaluate_state(s.prediction.u_star, s.prediction.u_old, false);
+    detect_free_surface(context_, neighbours_.all(), s.sums, particles_, s.surface);
+    build_ppe_source(v, schemes_, s.source);
+  }
+  solve_pressure(report);  // 6.–7. PPE, wall pressures
+  {
+    Stopwatch pairs(report.t_pairs);
+    correct_velocities(v, particles_.velocity);  // 8. corrector, then DS
+    schemes_.for_each(SchemeRole::velocity_correction,
+                      [&](const Scheme<dim> &scheme) { scheme.correct_velocities(v, particles_.velocity); });
+    report.max_divergence_error = max_divergence_error(v, s.divergence);
+    report.max_speed = move_particles(context_, s.prediction, s.dt, particles_);  // 9. positions
+  }
+  for (const SurfaceState state : s.surface.state) report.surface_particles += state != SurfaceState::interior;
+  time_ += s.dt;
+  ++step_;
+  check_particles(context_, particles_, step_, time_);
+  next_dt_ = stable_time_step(context_, particles_);  // 11. the next Δt
+  return report;
+}
+
+template <int dim>
+void IsphSolver<dim>::update_neighbours(bool resort_due, StepReport &report) {
+  Stopwatch watch(report.t_neighbours);
+  const typename NeighbourSearch<dim>::Update update = neighbours_.update(context_, particles_, resort_due);
+  if (update.resorted) linear_solver_->invalidate();  // the row order changed
+  report.neighbours_rebuilt |= update.rebuilt;
+}
+
+/// The porous state, the wall extrapolation and the kernel sums of the current positions.
+template <int dim>
+void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic,
+                                     bool with_ghosts) {
+  evaluate_porous_state(context_, neighbours_.skeleton(), u_kinematic, particles_, state_.porous);
+  extrapolate_to_walls(context_, neighbours_.all(), particles_, u_source, u_kinematic, with_ghosts, state_.walls);
+  compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums);
+}
+
+template <int dim>
+void IsphSolver<dim>::solve_pressure(StepReport &report) {
+  {
+    Stopwatch watch(report.t_assembly);
+    pressure_equation_.assemble(view());
+  }
+  report.ppe = linear_solver_->solve(pressure_equation_.matrix(), pressure_equation_.rhs(), pressure_equation_.solution());
+  report.t_ppe_transfer = report.ppe.transfer_seconds;
+  report.t_ppe_setup = report.ppe.setup_seconds;
+  report.t_ppe_solve = report.ppe.solve_seconds;
+  if (!report.ppe.converged) {
+    std::ostringstream s;
+    s << "the pressure Poisson equation did not converge: relative residual " << report.ppe.relative_residual
+      << " after " << report.ppe.iterations << " iterations (tolerance " << case_.isph.ppe.tolerance << ")";
+    throw StepFailure(step_ + 1, time_ + state_.dt, StepFailure::no_particle, s.str());
+  }
+  pressure_equation_.scatter_solution(particles_.pressure);
+  set_wall_pressures(state_.walls, particles_);
+}
+
+template <int dim>
+typename IsphSolver<dim>::Checkpoint IsphSolver<dim>::checkpoint() const {
+  return {time_, step_, linear_solver_->state()};
+}
+
+template <int dim>
+void IsphSolver<dim>::restore(const Checkpoint &c) {
+  time_ = c.time;
+  step_ = c.step;
+  neighbours_.force_rebuild();
+  linear_solver_->restore(c.linear_solver);
+}
+
+template <int dim>
+double IsphSolver<dim>::fluid_volume_by_density() const {
+  return isph::fluid_volume_by_density(particles_, state_.sums, context_.lattice);
+}
+
+template class IsphSolver<2>;
+
+}  // namespace isph

@@ -1,0 +1,76 @@
+#pragma once
+// The Enhanced ISPH projection solver (formulation §11), deal.II-tutorial style: one class for the
+// problem with a few verbs — set up (the constructor), advance one step, checkpoint and restore —
+// because the building blocks are separate objects and each stage of the step is a function of its
+// own file taking explicit inputs (the StepContext, the neighbours, the particles and the StepState
+// of the step so far). The published schemes act where the step calls their role
+// (isph/schemes/); the step itself is `advance()` in isph_solver.cpp. docs/architecture.md maps it.
+#include <memory>
+
+#include "coupling/case/case.hpp"
+#include "isph/diagnostics/probes.hpp"
+#include "isph/ppe/linear_solver.hpp"
+#include "isph/ppe/pressure_equation.hpp"
+#include "isph/schemes/registry.hpp"
+#include "isph/step/step_failure.hpp"
+#include "isph/step/step_report.hpp"
+#include "isph/step/step_state.hpp"
+
+namespace isph {
+
+template <int dim>
+class IsphSolver {
+ public:
+  /// Sets up the run and evaluates the porous state of the initial particles (φ, V = V_0/φ).
+  IsphSolver(const Case &c, ParticleSet<dim> particles);
+
+  /// One projection step k → k+1. Throws StepFailure (the state is then not usable).
+  StepReport advance();
+
+  double time() const { return time_; }
+  long step() const { return step_; }
+  const ParticleSet<dim> &particles() const { return particles_; }
+  double smoothing_length() const { return context_.kernel.h(); }
+  /// Sums over the clear-water lattice (formulation §6.4).
+  const LatticeSums &lattice() const { return context_.clear_water; }
+
+  /// What, besides the particles (which hold every field that influences the next step), a restart
+  /// needs to repeat the uninterrupted run bit for bit: neighbour sums do not depend on the list
+  /// history, re-sorts happen at fixed steps, the AMG hierarchy is rebuilt from its saved matrix.
+  struct Checkpoint {
+    double time;
+    long step;
+    LinearSolverState linear_solver;
+  };
+  Checkpoint checkpoint() const;
+  void restore(const Checkpoint &checkpoint);
+
+  /// Probes at the current positions (build one per set of readings).
+  ProbeSampler<dim> probes() const { return ProbeSampler<dim>(context_, particles_); }
+  double pressure_head_at(const Vec<dim> &point) const { return probes().pressure_head(point); }
+  double surface_elevation_at(double x) const { return probes().surface_elevation(x); }
+  /// The fluid volume the summation density measures at the predicted state of the last step
+  /// (diagnostics/volumes.hpp).
+  double fluid_volume_by_density() const;
+
+ private:
+  StepView<dim> view() const { return {context_, neighbours_, particles_, state_}; }
+  void update_neighbours(bool resort_due, StepReport &report);
+  void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts);
+  void solve_pressure(StepReport &report);
+
+  const Case &case_;
+  StepContext<dim> context_;
+  SchemeSet<dim> schemes_;
+  GradientCorrection<dim> gradient_correction_;
+  NeighbourSearch<dim> neighbours_;
+  PressureEquation<dim> pressure_equation_;
+  std::unique_ptr<LinearSolver> linear_solver_;
+  ParticleSet<dim> particles_;
+  StepState<dim> state_;
+  double time_ = 0.0;
+  long step_ = 0;
+  double next_dt_ = 0.0;  ///< Δt of the next step (formulation §15), from the current velocities
+};
+
+}  // namespace isph
