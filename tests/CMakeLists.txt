@@ -25,8 +25,9 @@ isph_test(test_coupling
 
 isph_test(test_solver
   SOURCES solver/test_kernel.cpp solver/test_neighbours.cpp solver/test_linear_solvers.cpp
-          solver/test_pressure_equation.cpp
-  LIBRARIES isph_solver isph_setup)
+          solver/test_pressure_equation.cpp solver/test_state_check.cpp solver/test_probes.cpp
+          io/test_particle_fields.cpp
+  LIBRARIES isph_solver isph_setup isph_io)
 
 # Verification of the solver against closed forms and data (longer runs).
 isph_test(test_verification

@@ -67,7 +67,7 @@ const CaseSchema &shared_case_schema() {
     {"isph.free_surface.shepard_threshold", "number", "-", "0.98", "… and Γ_i/Γ_lat below this"},
     {"isph.free_surface.isolated_threshold", "number", "-", "0.2", "isolated (splash) particle if λ_min(B_i) is at most this"},
     {"isph.free_surface.band_eigenvalue", "number", "-", "0.8", "interior particles next to the surface with λ_min(B_i) below this take the extrapolated surface pressure (0: no band)"},
-    {"isph.ppe.solver", "choice", "-", "bicgstab", "Krylov solver of the pressure Poisson equation: bicgstab or cg (the wall extrapolation makes the matrix non-symmetric)"},
+    {"isph.ppe.solver", "choice", "-", "bicgstab", "Krylov solver of the pressure Poisson equation: bicgstab (cg is refused: the wall extrapolation and the pinned pressure levels make the matrix non-symmetric)"},
     {"isph.ppe.preconditioner", "choice", "-", "amg", "preconditioner: amg (hypre BoomerAMG) or jacobi"},
     {"isph.ppe.tolerance", "number", "-", "1.0e-8", "relative residual tolerance"},
     {"isph.ppe.max_iterations", "integer", "-", "1000", "iteration limit (not converging is an error)"},

@@ -7,10 +7,7 @@ namespace isph {
 
 int list_schemes(bool markdown, std::ostream &out) {
   if (markdown) {
-    out << "| key | type | unit | default | meaning |\n|---|---|---|---|---|\n";
-    for (const KeySpec &k : scheme_case_keys())
-      out << "| `" << k.path << "` | " << k.type << " | " << k.unit << " | `" << k.default_value << "` | " << k.meaning
-          << " |\n";
+    out << scheme_keys_markdown();
     return exit_code::ok;
   }
   for (const SchemeEntry &e : scheme_registry()) {

@@ -58,7 +58,7 @@ struct ParticleSet {
   std::vector<double> mass;        ///< real mass m_i [kg] (m_0/φ_i for fluid)
   std::vector<double> volume_fraction;  ///< fluid fraction φ_i; skeleton: n_w of its material
   /// Skeleton: its material. Fluid: the material whose skeleton dominates the particle's kernel
-  /// support, i.e. whose closure sets its drag (−1 where no skeleton is within reach). Others: −1.
+  /// support, i.e. whose closure sets most of its drag (−1 where φ = 1). Others: −1.
   std::vector<int> material;
   std::vector<std::uint8_t> free_surface;  ///< fluid: 0 interior, 1 free surface, 2 isolated, 3 surface band
   std::vector<Vec<dim>> wall_normal;       ///< wall, dummy, buffer: unit normal into the fluid

@@ -50,9 +50,10 @@ void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<
     p.volume_fraction[i] = phi;
     p.volume[i] = variable ? V0 / phi : V0;
     p.mass[i] = context.rho0 * p.volume[i];
-    p.material[i] = dominant_material(share, materials);
     rates.phi_rate[i] = rate / gamma_s;
+    p.material[i] = -1;
     if (solid > 0.0 && phi < 1.0) {
+      p.material[i] = dominant_material(share, materials);
       const double d_c = grain / solid;
       for (std::size_t m = 0; m < materials; ++m) {
         if (share[m] <= 0.0) continue;

@@ -1,5 +1,7 @@
 #include "isph/schemes/registry.hpp"
 
+#include <sstream>
+
 namespace isph {
 
 // The registered schemes, one line each: the function the scheme's file defines. Adding a scheme is
@@ -27,6 +29,14 @@ std::vector<KeySpec> scheme_case_keys() {
   std::vector<KeySpec> keys;
   for (const SchemeEntry &e : scheme_registry()) keys.insert(keys.end(), e.info.keys.begin(), e.info.keys.end());
   return keys;
+}
+
+std::string scheme_keys_markdown() {
+  std::ostringstream out;
+  out << "| key | type | unit | default | meaning |\n|---|---|---|---|---|\n";
+  for (const KeySpec &k : scheme_case_keys())
+    out << "| `" << k.path << "` | " << k.type << " | " << k.unit << " | `" << k.default_value << "` | " << k.meaning << " |\n";
+  return out.str();
 }
 
 const char *to_string(SchemeRole role) {

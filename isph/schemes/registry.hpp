@@ -2,6 +2,7 @@
 // The registered schemes (one line each in registry.cpp) and what the rest of the program takes
 // from them: the case keys they contribute to the schema, and the active ones for a case.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "isph/schemes/scheme.hpp"
@@ -14,6 +15,8 @@ const std::vector<SchemeEntry> &scheme_registry();
 
 /// The case keys of all registered schemes, in registry order.
 std::vector<KeySpec> scheme_case_keys();
+/// Their table in docs/case-format.md (| key | type | unit | default | meaning |).
+std::string scheme_keys_markdown();
 
 /// Makes an entry's factory from a scheme class constructible from (settings, context).
 template <typename S>

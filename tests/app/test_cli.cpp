@@ -59,6 +59,33 @@ TEST(Cli, CheckWritesInitialParticlesAndSetup) {
   fs::remove_all(out);
 }
 
+// `isph check` prints the stages of the step as the case configures them, with their citations;
+// switching a scheme off replaces it by the stage's default form.
+TEST(Cli, CheckPrintsTheActiveStagesOfTheStepWithCitations) {
+  const std::string file = (source_dir / "cases/hydrostatic_porous_layer/case.yaml").string();
+  const CliResult r = run_isph({"check", file});
+  ASSERT_EQ(r.code, exit_code::ok) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("PPE source (formulation §8.2)"));
+  EXPECT_THAT(r.out, HasSubstr("HS: higher-order source — Khayyer & Gotoh (2009), Coastal Eng. 56:419-440"));
+  EXPECT_THAT(r.out, HasSubstr("ECS: error-compensating source — Khayyer & Gotoh (2011)"));
+  EXPECT_THAT(r.out, HasSubstr("(1/φ) Dφ/Dt — the method paper, Eq. 12"));
+  EXPECT_THAT(r.out, HasSubstr("DS: dynamic stabilisation — Tsuruta, Khayyer & Gotoh (2013)"));
+  EXPECT_THAT(r.out, testing::Not(HasSubstr("density_relaxation:")));  // off by default
+  const CliResult off = run_isph({"check", file, "--set", "isph.schemes.HL=false", "--set", "isph.schemes.HS=false"});
+  ASSERT_EQ(off.code, exit_code::ok) << off.err;
+  EXPECT_THAT(off.out, HasSubstr("Laplacian of Morris, Fox & Zhu (1997)"));
+  EXPECT_THAT(off.out, HasSubstr("density invariance — Shao & Lo (2003)"));
+  EXPECT_THAT(off.out, testing::Not(HasSubstr("HL: higher-order Laplacian")));
+}
+
+TEST(Cli, SchemesListsTheRegistry) {
+  const CliResult r = run_isph({"schemes"});
+  ASSERT_EQ(r.code, exit_code::ok) << r.err;
+  for (const char *name : {"HS", "HL", "ECS", "GC", "DS", "density_relaxation"})
+    EXPECT_THAT("\n" + r.out, HasSubstr(std::string("\n") + name + "  ")) << name;
+  EXPECT_THAT(r.out, HasSubstr("isph.ds.alpha = 0.85"));
+}
+
 TEST(Cli, CoarserSpacingOverrideReportsAboutAQuarterOfTheAreaFill) {
   const std::string file = (source_dir / "cases/rockfill_dam/case.yaml").string();
   const fs::path fine = fresh_directory("cli_fine"), coarse = fresh_directory("cli_coarse");

@@ -1,6 +1,7 @@
 // `isph run` end to end: outputs, restart bit-identity, and clean failure (exit 3).
 #include <filesystem>
 #include <fstream>
+#include <type_traits>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -59,25 +60,73 @@ TEST(IsphRun, WritesSnapshotsProbesCheckpointAndSummary) {
   fs::remove_all(out);
 }
 
-TEST(IsphRun, RestartIsBitIdenticalToAnUninterruptedRun) {
-  const fs::path straight = fresh_directory("run_straight"), first = fresh_directory("run_first"), second = fresh_directory("run_second");
-  ASSERT_EQ(run_isph(run_args(straight, 0.12)).code, exit_code::ok);
-  ASSERT_EQ(run_isph(run_args(first, 0.05)).code, exit_code::ok);  // stops between checkpoints
-  const RunCheckpoint stop = read_checkpoint(first / "checkpoint.h5");
-  ASSERT_GT(stop.step, 0);
-  std::vector<std::string> resume = run_args(second, 0.12, {"--restart", (first / "checkpoint.h5").string()});
-  const CliResult r = run_isph(resume);
+/// Runs `case_file` to `end` straight and in two pieces (restarting from the checkpoint of a run
+/// that stopped at `stop`, between checkpoints) and expects every field of the particle table in
+/// the final checkpoints, and the probe records, to be bit-identical.
+void expect_restart_bit_identical(const std::string &case_file, double stop, double end, const std::string &name) {
+  const fs::path straight = fresh_directory(name + "_straight"), first = fresh_directory(name + "_first"),
+                 second = fresh_directory(name + "_second");
+  auto args = [&](const fs::path &out, double t, std::vector<std::string> extra) {
+    std::vector<std::string> a = run_args(out, t, extra);
+    a[1] = case_file;
+    return a;
+  };
+  ASSERT_EQ(run_isph(args(straight, end, {})).code, exit_code::ok);
+  ASSERT_EQ(run_isph(args(first, stop, {})).code, exit_code::ok);
+  ASSERT_GT(read_checkpoint(first / "checkpoint.h5").step, 0);
+  const CliResult r = run_isph(args(second, end, {"--restart", (first / "checkpoint.h5").string()}));
   ASSERT_EQ(r.code, exit_code::ok) << r.err;
   const RunCheckpoint a = read_checkpoint(straight / "checkpoint.h5"), b = read_checkpoint(second / "checkpoint.h5");
   EXPECT_EQ(a.step, b.step);
   EXPECT_EQ(a.time, b.time);
-  EXPECT_EQ(a.particles.id, b.particles.id);
-  EXPECT_EQ(a.particles.position, b.particles.position);
-  EXPECT_EQ(a.particles.velocity, b.particles.velocity);
-  EXPECT_EQ(a.particles.pressure, b.particles.pressure);
-  EXPECT_EQ(a.particles.free_surface, b.particles.free_surface);
+  std::vector<std::string> compared;
+  a.particles.for_each_field([&](const FieldInfo &info, const auto &field) {
+    b.particles.for_each_field([&](const FieldInfo &other, const auto &field_b) {
+      if constexpr (std::is_same_v<decltype(field), decltype(field_b)>)
+        if (std::string(info.name) == other.name) {
+          EXPECT_EQ(field, field_b) << info.name;
+          compared.push_back(info.name);
+        }
+    });
+  });
+  EXPECT_EQ(compared.size(), 14u);  // every field of the table
   EXPECT_EQ(a.probe_rows, b.probe_rows);
   for (const fs::path &d : {straight, first, second}) fs::remove_all(d);
+}
+
+TEST(IsphRun, RestartIsBitIdenticalToAnUninterruptedRun) { expect_restart_bit_identical(dam_break, 0.05, 0.12, "restart_dam"); }
+
+// The porous state, the drag and the acceleration (the offset surface pressure) all enter the next
+// step: a still two-layer column checks that the checkpoint carries them.
+TEST(IsphRun, PorousRestartIsBitIdenticalToAnUninterruptedRun) {
+  expect_restart_bit_identical(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml", 0.05, 0.12,
+                               "restart_layers");
+}
+
+// The fluid volume Σ φ_i V_i = N V_0 holds exactly once the solver has evaluated φ; the start value
+// is taken after that evaluation (before issue 9 it was taken from the layout's zone porosities,
+// and a still two-layer column reported a 1.4 % "loss").
+TEST(IsphRun, FluidVolumeAtTheStartIsTheConservedOne) {
+  const fs::path out = fresh_directory("run_volume");
+  std::vector<std::string> a = run_args(out, 0.02);
+  a[1] = std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml";
+  ASSERT_EQ(run_isph(a).code, exit_code::ok);
+  const nlohmann::json s = read_json(out / "summary.json");
+  const double start = s["fluid_volume_start"].get<double>(), end = s["fluid_volume_end"].get<double>();
+  const double N_V0 = s["fluid_particles"].get<double>() * 0.02 * 0.02;  // d_0 = 0.02 m
+  EXPECT_NEAR(start / N_V0, 1.0, 1e-12);
+  EXPECT_NEAR(end / N_V0, 1.0, 1e-12);
+  fs::remove_all(out);
+}
+
+// Until the open boundaries exist, a case that needs them is refused rather than run with the
+// inflow buffer as a moving wall (before issue 9 it ran).
+TEST(IsphRun, OpenBoundariesAreRefusedWithTheKey) {
+  const CliResult r = run_isph({"run", std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam/case.yaml", "-o",
+                                fresh_directory("run_open").string(), "--set", "isph.end_time=0.002"});
+  EXPECT_EQ(r.code, exit_code::bad_input);
+  EXPECT_THAT(r.err, testing::MatchesRegex(".*case.yaml:[0-9]+:[0-9]+: boundaries.inflow: open boundaries are not "
+                                           "implemented in the particle solver yet.*\n"));
 }
 
 TEST(IsphRun, ParticleLeavingTheDomainStopsWithDiagnosisAndKeepsTheCheckpoint) {

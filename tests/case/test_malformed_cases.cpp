@@ -243,6 +243,29 @@ TEST(MalformedCase, DensityRelaxationAboveItsRange) {
                      "expected a relaxation coefficient in [0, 0.1] (0.05 already blows up the filling case), found '0.5'"});
 }
 
+TEST(MalformedCase, SchemeParameterOutsideItsRange) {
+  // A key a scheme declares (isph/schemes/), read by its declared range.
+  expect_case_error(with_line(14, "isph: {particle_spacing: 0.05, end_time: 1.0, ds: {alpha: 1.5}}"),
+                    {14, 59, "isph.ds.alpha", "expected a fraction of the particle spacing in (0, 1], found '1.5'"});
+}
+
+TEST(MalformedCase, ConjugateGradientsOnTheNonSymmetricPpe) {
+  // The wall extrapolation makes the PPE non-symmetric: CG is refused, not run on it.
+  expect_case_error(with_line(14, "isph: {particle_spacing: 0.05, end_time: 1.0, ppe: {solver: cg}}"),
+                    {14, 61, "isph.ppe.solver", "cg needs a symmetric matrix"});
+}
+
+TEST(MalformedCase, PeriodicDirectionShorterThanThreeNeighbourCells) {
+  // d0 = 0.1, clear water: h = 0.12, neighbour cells of 2h (1 + skin/2) = 0.252 m; the 0.5 m period
+  // holds one whole cell, and the neighbour search would meet a particle's images twice.
+  expect_case_error("name: short\n"
+                    "domain: {min: [0, -0.5], max: [0.5, 1.0], periodic_x: true}\n"
+                    "regions: {water: {kind: fluid, polygon: [[0, 0], [0.5, 0], [0.5, 0.2], [0, 0.2]]}}\n"
+                    "walls: {floor: {polyline: [[0, 0], [0.5, 0]]}}\n"
+                    "isph: {particle_spacing: 0.1, end_time: 1.0}\n",
+                    {2, 31, "domain.max", "the periodic x direction is 0.5 m long, less than three neighbour cells"});
+}
+
 TEST(MalformedCase, NoWater) {
   std::vector<std::string> lines = base_lines;
   lines.erase(lines.begin() + 7);  // drop the water region (line 8)

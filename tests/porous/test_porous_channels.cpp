@@ -3,8 +3,10 @@
 //    periodic in x: the transient u(t) and the steady u∞ of the *pore* velocity u (formulation §1.2),
 //    with the quadratic term on and off — this settles the velocity convention;
 //  - the Brinkman channel between no-slip walls (linear drag only), steady profile.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -21,20 +23,17 @@ std::string num(double v) {
   return b;
 }
 
-std::string column_case(double d50, double beta) {
-  // A fully periodic box (no walls, benchmarks.md §5.3) of 0.5 m × 0.25 m = 25 × 12.5 d0: whole rows
-  // and columns of the d0/√n lattice (16 × 8).
-  char material[160];
-  std::snprintf(material, sizeof material, "{porosity: 0.41, d50: %.10g, resistance: {closure: ergun, beta: %.10g}}", d50, beta);
-  return "name: forchheimer_column\n"
-         "fluid: {density: 1000, kinematic_viscosity: 1.0e-6}\n"
-         "gravity: [0.981, 0]\n"
-         "domain: {min: [0, 0], max: [0.5, 0.26], periodic_x: true, periodic_y: true}\n"
-         "materials: {gravel: " + std::string(material) + "}\n"
-         "regions:\n"
-         "  water: {kind: fluid, polygon: [[0, 0], [0.5, 0], [0.5, 0.26], [0, 0.26]]}\n"
-         "  medium: {kind: porous, material: gravel, polygon: [[0, 0], [0.5, 0], [0.5, 0.26], [0, 0.26]]}\n"
-         "isph: {particle_spacing: 0.02, end_time: 10, dt_max: 5.0e-4, ppe: {tolerance: 1.0e-10}}\n";
+std::string read(const std::string &file) {
+  std::ifstream in(file);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// A fully periodic box (no walls, benchmarks.md §5.3) of 0.5 m × 0.26 m of gravel, whole rows and
+// columns of the d0/√n lattice; the same file drives the regression check of the step.
+const std::string column_file = std::string(ISPH_SOURCE_DIR) + "/tests/regression/cases/forchheimer_column.yaml";
+
+std::vector<std::string> column_overrides(double d50, double beta) {
+  return {"materials.gravel.d50=" + num(d50), "materials.gravel.resistance.beta=" + num(beta)};
 }
 
 /// Mean and spread of the x-velocity of the fluid particles.
@@ -62,7 +61,7 @@ void check_column(double d50, double beta) {
     const double e = std::exp(-lambda * t);
     return u1 * u2 * (1 - e) / (u2 - u1 * e);
   };
-  testing_support::SolverRun run(column_case(d50, beta));
+  testing_support::SolverRun run(read(column_file), column_overrides(d50, beta));
   const std::vector<double> times = c2 > 0 ? std::vector<double>{0.02, 0.05, 0.1, 1.0} : std::vector<double>{0.02, 0.05, 0.1, 0.5};
   for (double t : times) {
     run.run_to(t);
@@ -89,6 +88,29 @@ TEST(ForchheimerColumn, TransientAndSteadyPoreVelocity) { check_column(D, 1.75);
 // Linear drag only, with a finer grain (c1 = 12.4 1/s, u∞ = 0.079 m/s) so the velocities stay like
 // the Forchheimer case's.
 TEST(ForchheimerColumn, DarcyOnlyTransient) { check_column(0.005, 0.0); }
+
+// The density relaxation (Asai et al. 2012) is dropped where no known pressure reaches — here the
+// whole periodic column, a closed body of water — so with and without it the column moves alike.
+// It is removed with the drag factor 1 + Δt c it was added with (ppe/floating_components.cpp);
+// removed without it (before issue 9), 20 steps left |Δu| = 4e-4 m/s (4 % of u) and |Δp| = 11 Pa.
+// Round-off: (a + r)k − rk ≠ ak in the last bits, so 1e-12 m/s and 1e-9 Pa.
+TEST(DensityRelaxation, IsDroppedInAClosedBodyOfPorousWater) {
+  testing_support::SolverRun plain(read(column_file)), relaxed(read(column_file), {"isph.schemes.density_relaxation=0.01"});
+  for (int k = 0; k < 20; ++k) {
+    plain.solver->advance();
+    relaxed.solver->advance();
+  }
+  const ParticleSet<2> &a = plain.particles(), &b = relaxed.particles();
+  ASSERT_EQ(a.id, b.id);
+  double du = 0.0, dp = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    du = std::max(du, (a.velocity[i] - b.velocity[i]).norm());
+    dp = std::max(dp, std::abs(a.pressure[i] - b.pressure[i]));
+  }
+  std::printf("  closed porous column, relaxation on/off after 20 steps: max |du| = %.2e m/s, max |dp| = %.2e Pa\n", du, dp);
+  EXPECT_LT(du, 1e-12);
+  EXPECT_LT(dp, 1e-9);
+}
 
 // Brinkman channel (benchmarks.md §5.4): u_t = ν u_yy − c1 u + F between no-slip walls, with
 // λ_B = √(ν/c1) = L/5 in a synthetic medium (φ = 0.5, D chosen for c1 = 25 ν/L², no quadratic term).

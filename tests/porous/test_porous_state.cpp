@@ -50,6 +50,23 @@ TEST(FluidFraction, IsThePorosityInsideAndOneOutside) {
   EXPECT_GT(outside, 100);
 }
 
+// The material of a fluid particle is the one whose skeleton dominates its kernel support (the one
+// whose closure sets its drag), updated as it moves: the still water above the layer has φ < 1 within
+// 2h of the face and reports the gravel there, clear water beyond it reports none (−1). Before
+// issue 9 every fluid particle kept the material it started in.
+TEST(FluidFraction, TheMaterialOfAFluidParticleIsTheOneItsKernelSees) {
+  testing_support::SolverRun run(read(layer_case));
+  run.solver->advance();
+  const ParticleSet<2> &p = run.particles();
+  int band = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    EXPECT_EQ(p.material[i], p.volume_fraction[i] < 1.0 ? 0 : -1) << "y = " << p.position[i].y();
+    band += p.position[i].y() > 0.2 && p.volume_fraction[i] < 1.0;
+  }
+  EXPECT_GT(band, 20);  // particles that started in clear water and see the gravel
+}
+
 TEST(FluidFraction, ConstantVolumeSwitchKeepsV0) {
   testing_support::SolverRun run(read(layer_case), {"isph.volume_variation=false"});
   run.solver->advance();
