@@ -8,6 +8,12 @@
 
 namespace isph {
 
+namespace {
+/// The MLS fit is degenerate (a probe at the surface, in a splash) when the smallest eigenvalue of its
+/// Shepard-normalised moment matrix is below this; the probe then reads the Shepard mean.
+constexpr double degenerate_fit_eigenvalue = 1e-3;
+}  // namespace
+
 template <int dim>
 ProbeSampler<dim>::ProbeSampler(const StepContext<dim> &context, const ParticleSet<dim> &particles)
     : context_(context), particles_(particles) {
@@ -35,7 +41,6 @@ double ProbeSampler<dim>::pressure_head(const Vec<dim> &point) const {
     cells_.for_each_in_cell(context_.grid, c, [&](std::uint32_t j) { near.push_back(j); });
   }
   std::sort(near.begin(), near.end());
-  near.erase(std::unique(near.begin(), near.end()), near.end());  // a periodic grid of 3 cells repeats
   Matrix moments = Matrix::Zero();
   Vector rhs = Vector::Zero();
   double fluid_weight = 0.0;
@@ -55,7 +60,7 @@ double ProbeSampler<dim>::pressure_head(const Vec<dim> &point) const {
   if (fluid_weight <= 0.0 || moments(0, 0) <= 0.0) return 0.0;
   const double shepard = rhs(0) / moments(0, 0);
   const Eigen::SelfAdjointEigenSolver<Matrix> eigen(moments / moments(0, 0), Eigen::EigenvaluesOnly);
-  const double head = eigen.eigenvalues()(0) > 1e-3 ? moments.ldlt().solve(rhs)(0) : shepard;
+  const double head = eigen.eigenvalues()(0) > degenerate_fit_eigenvalue ? moments.ldlt().solve(rhs)(0) : shepard;
   return head / (context_.rho0 * context_.gravity.norm());
 }
 

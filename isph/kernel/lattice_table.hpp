@@ -13,8 +13,10 @@ namespace isph {
 
 class LatticeTable {
  public:
-  /// Equal intervals on [φ_floor, 1] (formulation §8.4 suggests 64 points; the linear
-  /// interpolation error between them is below 1e-5 of Γ, and every n_w is a node anyway).
+  /// Equal intervals on [φ_floor, 1] (formulation §8.4 suggests 64 points). Between nodes the
+  /// linear interpolation is within 4.2e-4 of the local lattice's Γ (Larese set-up, test
+  /// LatticeTable.InterpolatesTheShepardSumOfTheLocalLattice) — only particles in the 2h band of a
+  /// porous face sit there; at every node, every material's n_w among them, it is exact.
   static constexpr int intervals = 64;
 
   template <int dim>

@@ -8,6 +8,16 @@
 
 namespace isph {
 
+namespace {
+
+/// One pair's contribution to B_i: V_j F r e ⊗ e = V_j (F/r) r ⊗ r.
+template <int dim>
+inline Tensor<dim> gc_term(double Vj, double F_over_r, const Vec<dim> &r) {
+  return (Vj * F_over_r) * r * r.transpose();
+}
+
+}  // namespace
+
 template <int dim>
 void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
                          const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
@@ -34,7 +44,7 @@ void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<di
       if (p.kind[j] == ParticleKind::skeleton) return;
       ++count;
       gamma += V[j] * kernel.W(d);
-      B += (V[j] * kernel.F_over_r(d)) * r * r.transpose();  // V_j F r e ⊗ e = V_j (F/r) r ⊗ r
+      B += gc_term<dim>(V[j], kernel.F_over_r(d), r);
       if (p.kind[j] == ParticleKind::fluid)
         inward += V[j] * kernel.F_over_r(d) * r;
       else if (is_boundary(p.kind[j]) && d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0)

@@ -5,11 +5,11 @@
 // gradient correction L_i the GC scheme makes of it, the outward surface normal −Σ V F e/|·| (walls
 // as mirrors, boundaries/wall_mirror.hpp) and the number of neighbours within the support.
 // λ_min(B_i) is also the free-surface indicator (formulation §12.3): computed once per state.
-#include <functional>
 #include <vector>
 
 #include "isph/kernel/lattice_table.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
+#include "isph/operators/gradient_correction.hpp"
 #include "isph/operators/tensor.hpp"
 #include "isph/particles/particle_set.hpp"
 #include "isph/step/step_context.hpp"
@@ -29,10 +29,6 @@ struct KernelSums {
   std::vector<int> neighbour_count;        ///< non-skeleton neighbours within the support
   std::vector<Vec<dim>> normal;            ///< outward unit normal (0 where undefined)
 };
-
-/// L_i from B_i and λ_min(B_i): the gradient correction of the active GC scheme, or I.
-template <int dim>
-using GradientCorrection = std::function<Tensor<dim>(const Tensor<dim> &B, double lambda_min)>;
 
 template <int dim>
 void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,

@@ -27,31 +27,6 @@ PressureEquation<dim>::PressureEquation(const StepContext<dim> &context, const L
 }
 
 template <int dim>
-void PressureEquation<dim>::RowBuffer::add(int column, double v) {
-  if (slot[column] < 0) {
-    slot[column] = static_cast<int>(touched.size());
-    touched.push_back(column);
-    value.push_back(0.0);
-  }
-  value[slot[column]] += v;
-}
-
-template <int dim>
-void PressureEquation<dim>::RowBuffer::finish_row() {
-  entries.resize(touched.size());
-  for (std::size_t k = 0; k < touched.size(); ++k) entries[k] = {touched[k], value[k]};
-  std::sort(entries.begin(), entries.end());
-  for (const auto &[column, v] : entries) {
-    columns.push_back(column);
-    values.push_back(v);
-    slot[column] = -1;
-  }
-  lengths.push_back(static_cast<int>(entries.size()));
-  touched.clear();
-  value.clear();
-}
-
-template <int dim>
 void PressureEquation<dim>::number_rows(const ParticleSet<dim> &p) {
   row_of_.assign(p.size(), -1);
   particle_of_row_.clear();
@@ -131,8 +106,11 @@ void PressureEquation<dim>::make_identity_row(int row, double pressure, RowBuffe
   anchored_[row] = 1;
 }
 
+// Flattened: the per-pair bookkeeping (RowBuffer::add and the vector growth in it) inlined, as the
+// compiler does by itself in one large loop body; left as calls they cost 14 % more instructions in
+// the assembly (callgrind, 10^4 particles).
 template <int dim>
-void PressureEquation<dim>::assemble_interior_row(const StepView<dim> &v, int row, RowBuffer &buffer) {
+[[gnu::flatten]] void PressureEquation<dim>::assemble_interior_row(const StepView<dim> &v, int row, RowBuffer &buffer) {
   const ParticleSet<dim> &p = v.particles;
   const StepState<dim> &s = v.state;
   const WallState<dim> &walls = s.walls;

@@ -16,6 +16,7 @@
 // equation, ρ_0 (g + a_drag), makes hydrostatic pressure (and the pressure of uniform seepage) an
 // exact discrete solution. The particle's own acceleration is not used: fed back through this term,
 // a spurious acceleration at an interface amplifies itself.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -51,8 +52,29 @@ class PressureEquation {
     std::vector<int> columns, lengths, slot, touched;
     std::vector<double> values, value;
     std::vector<std::pair<int, double>> entries;
-    void add(int column, double v);
-    void finish_row();  ///< appends the row, sorted by column (a canonical row, as Eigen and hypre prefer)
+    /// Adds v to the row's entry in `column`.
+    void add(int column, double v) {
+      if (slot[column] < 0) {
+        slot[column] = static_cast<int>(touched.size());
+        touched.push_back(column);
+        value.push_back(0.0);
+      }
+      value[slot[column]] += v;
+    }
+    /// Appends the row, sorted by column (a canonical row, as Eigen and hypre prefer).
+    void finish_row() {
+      entries.resize(touched.size());
+      for (std::size_t k = 0; k < touched.size(); ++k) entries[k] = {touched[k], value[k]};
+      std::sort(entries.begin(), entries.end());
+      for (const auto &[column, v] : entries) {
+        columns.push_back(column);
+        values.push_back(v);
+        slot[column] = -1;
+      }
+      lengths.push_back(static_cast<int>(entries.size()));
+      touched.clear();
+      value.clear();
+    }
   };
 
   void number_rows(const ParticleSet<dim> &particles);

@@ -24,9 +24,8 @@ LaplacianCoefficient<dim> laplacian_of(const SchemeSet<dim> &schemes, const Step
 
 template <int dim>
 GradientCorrection<dim> gradient_correction_of(const SchemeSet<dim> &schemes) {
-  if (const Scheme<dim> *gc = schemes.only(SchemeRole::gradient_correction))
-    return [gc](const Tensor<dim> &B, double lambda_min) { return gc->correction(B, lambda_min); };
-  return [](const Tensor<dim> &, double) -> Tensor<dim> { return Tensor<dim>::Identity(); };
+  const Scheme<dim> *gc = schemes.only(SchemeRole::gradient_correction);
+  return gc ? gc->gradient_correction() : GradientCorrection<dim>{};
 }
 
 LinearSolverSettings linear_solver_settings(const PpeSettings &ppe) {

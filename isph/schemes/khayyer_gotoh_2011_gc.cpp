@@ -3,7 +3,8 @@
 // kernel_sums.hpp), so the pressure gradient ⟨∇p⟩_i = L_i Σ_j V_j (p_j − p_i) F_ij e_ij is exact for
 // linear p (formulation §10.3). Without it the gradient is under-estimated by 1 − B_xx, 3.6 % in the
 // 2-D porous interior: mandatory in porous regions (formulation §9.4). Where B_i is ill-conditioned
-// (free surface, splashes) L_i falls back to I.
+// (λ_min(B_i) below `isph.gc_min_eigenvalue`: free surface, splashes) L_i falls back to I; the
+// inverse itself is operators/gradient_correction.hpp, inlined by the kernel-sum loop.
 #include "isph/schemes/registry.hpp"
 
 namespace isph {
@@ -13,16 +14,10 @@ namespace {
 template <int dim>
 class KhayyerGotoh2011Gc final : public Scheme<dim> {
  public:
-  /// B_i with a smaller determinant is treated as singular (formulation §9.4).
-  static constexpr double min_determinant = 1e-3;
-
   KhayyerGotoh2011Gc(const SchemeSettings &settings, const StepContext<dim> &)
       : min_eigenvalue_(settings.number("isph.gc_min_eigenvalue")) {}
 
-  Tensor<dim> correction(const Tensor<dim> &B, double lambda_min) const override {
-    if (lambda_min < min_eigenvalue_ || B.determinant() < min_determinant) return Tensor<dim>::Identity();
-    return B.inverse();
-  }
+  GradientCorrection<dim> gradient_correction() const override { return {true, min_eigenvalue_}; }
 
  private:
   double min_eigenvalue_;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "coupling/case/schema.hpp"
+#include "isph/operators/gradient_correction.hpp"
 #include "isph/ppe/laplacian.hpp"
 #include "isph/step/step_state.hpp"
 
@@ -48,12 +49,14 @@ class Scheme {
   /// ppe_source: add the scheme's term to source.rhs at fluid particles (and to source.open_only
   /// the part a closed body of water cannot satisfy).
   virtual void add_source(const StepView<dim> &, PpeSource &) const {}
+  // The operator-form roles return a value the step's pair and particle loops inline (a virtual
+  // call per particle for the gradient correction cost 11 % of the kernel sums' instructions).
   /// laplacian: the pair coefficient of the PPE Laplacian.
   virtual LaplacianCoefficient<dim> laplacian(const StepContext<dim> &context) const {
     return LaplacianCoefficient<dim>::morris(context.kernel);
   }
-  /// gradient_correction: L_i from B_i and λ_min(B_i).
-  virtual Tensor<dim> correction(const Tensor<dim> &, double) const { return Tensor<dim>::Identity(); }
+  /// gradient_correction: the correction L_i of B_i the kernel sums apply.
+  virtual GradientCorrection<dim> gradient_correction() const { return {}; }
   /// velocity_correction: correct the fluid velocities u^{k+1} (particles hold r^k positions in
   /// state.prediction.x_old and u^{k+1} in u).
   virtual void correct_velocities(const StepView<dim> &, std::vector<Vec<dim>> &) const {}

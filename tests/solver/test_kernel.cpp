@@ -1,10 +1,13 @@
 // The quintic Wendland kernel (formulation §6) and the lattice sums of formulation §6.4.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include "isph/kernel/wendland.hpp"
 #include "isph/kernel/lattice_sums.hpp"
+#include "isph/kernel/lattice_table.hpp"
 
 namespace isph {
 namespace {
@@ -103,6 +106,27 @@ TEST(LatticeSums, HlWithTheContinuumFactorIsTheLaplacianWithin5Percent) {
   for (double hd : {1.2, 1.874}) EXPECT_NEAR(0.5 * lattice_sums(WendlandQuintic<2>(hd), 1.0).hl_x2, 2.0, 0.10) << hd;
   EXPECT_NEAR(0.5 * lattice_sums(WendlandQuintic<3>(1.2), 1.0).hl_x2, 2.0, 0.14);
   EXPECT_GT(lattice_sums(WendlandQuintic<2>(1.874), 1.0).hl_x2, 3.8);
+}
+
+// The φ-table of Γ_lat (isph/kernel/lattice_table.hpp) with its 64 intervals, against the lattice
+// sum computed directly at the midpoint of every interval (the worst place for linear interpolation),
+// Larese set-up (d_0 = 0.02 m, min n_w = 0.41): the table's error is reported and bounded; it is
+// exact at every node and at each material's n_w.
+TEST(LatticeTable, InterpolatesTheShepardSumOfTheLocalLattice) {
+  const double d0 = 0.02, n = 0.41, floor = 0.5 * n;
+  const WendlandQuintic<2> kernel(1.2 * std::sqrt(d0 * d0 / n));
+  const LatticeTable table(kernel, d0, floor, {n}, true);
+  auto direct = [&](double phi) { return lattice_sums(kernel, d0 / std::sqrt(phi)).shepard; };
+  EXPECT_EQ(table.shepard(n), direct(n));
+  EXPECT_EQ(table.shepard(1.0), direct(1.0));
+  double worst = 0.0;
+  for (int k = 0; k < LatticeTable::intervals; ++k) {
+    const double phi = floor + (1.0 - floor) * (k + 0.5) / LatticeTable::intervals;
+    worst = std::max(worst, std::abs(table.shepard(phi) / direct(phi) - 1.0));
+  }
+  std::printf("  Γ_lat(φ) table, %d intervals on [%.3f, 1]: max relative interpolation error %.2e\n",
+              LatticeTable::intervals, floor, worst);
+  EXPECT_LT(worst, 1e-3);
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ TEST(Probes, CellIndexReadingsEqualTheAllParticleFormulas) {
   testing_support::SolverRun run(testing_support::tank_case(0.5, 0.3, 0.02));
   run.run_to(0.05);
   const ProbeSampler<2> probes = run.solver->probes();
-  for (const Vec2 point : {Vec2(0.25, 0.1), Vec2(0.01, 0.01), Vec2(0.49, 0.29), Vec2(0.25, 0.7), Vec2(0.0, 0.0)})
+  for (const Vec2 &point : {Vec2(0.25, 0.1), Vec2(0.01, 0.01), Vec2(0.49, 0.29), Vec2(0.25, 0.7), Vec2(0.0, 0.0)})
     EXPECT_EQ(probes.pressure_head(point), head_over_all_particles(run.particles(), run.c, point, false))
         << point.transpose();
   for (const double x : {0.0, 0.013, 0.25, 0.5, 0.6}) {
