@@ -199,7 +199,7 @@ const T &SchemeSettings::get(std::string_view path) const {
 }
 
 /// Reads and validates a case file against `schema`, applying `--set` overrides first. Throws
-/// CaseError. (The particle solver's complete schema: isph/setup/isph_case.hpp.)
+/// CaseError. (The particle solver's complete schema: isph/setup/case_schema.hpp.)
 Case load_case(const std::string &file, const std::vector<std::string> &overrides, const CaseSchema &schema);
 /// The same for YAML text; `file` only labels the messages.
 Case load_case_from_text(const std::string &yaml, const std::string &file, const std::vector<std::string> &overrides,

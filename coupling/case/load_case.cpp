@@ -39,9 +39,10 @@ void Case::fail(const std::string &key_path, const std::string &message) const {
   // The key itself, else the first key of its block (a section has no location of its own), else
   // its nearest recorded ancestor, else the file.
   if (const auto it = locations.find(key_path); it != locations.end()) throw CaseError(it->second, key_path, message);
-  const CaseLocation *first = nullptr;
+  const CaseLocation *first = nullptr;  // the earliest line in the file, else an override's text
   for (auto it = locations.lower_bound(key_path + "."); it != locations.end() && it->first.rfind(key_path + ".", 0) == 0; ++it)
-    if (!first || it->second.line < first->line) first = &it->second;
+    if (!first || (first->line == 0 && it->second.line > 0) || (it->second.line > 0 && it->second.line < first->line))
+      first = &it->second;
   if (first) throw CaseError(*first, key_path, message);
   for (std::string path = key_path;;) {
     if (const auto it = locations.find(path); it != locations.end()) throw CaseError(it->second, key_path, message);

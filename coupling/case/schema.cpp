@@ -1,6 +1,7 @@
 #include "coupling/case/schema.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <stdexcept>
 
 namespace isph {
@@ -62,7 +63,7 @@ const CaseSchema &shared_case_schema() {
     {"isph.probe_interval", "number", "s", "auto", "time between probe records (auto: min(0.1 s, output interval))"},
     {"isph.volume_variation", "boolean", "-", "true", "variable particle volume V_0/φ with the (1/φ)Dφ/Dt source (false: constant volume V_0, no porosity source)"},
     {"isph.viscous_form", "choice", "-", "phi_weighted", "viscous term (ν/φ)∇·(φ∇u) (phi_weighted) or ν∇²u (plain) (formulation §2.4)"},
-    {"isph.free_surface.dirichlet", "choice", "-", "offset", "surface pressure: offset (ρ (a − g)·n d_i/2, the surface half a spacing out) or zero"},
+    {"isph.free_surface.dirichlet", "choice", "-", "offset", "surface pressure: offset (ρ (a − g − a_drag)·n d_i/2, the surface half a spacing out) or zero"},
     {"isph.free_surface.eigenvalue_threshold", "number", "-", "0.75", "surface candidate if λ_min(B_i) is below this (formulation §12.4)"},
     {"isph.free_surface.shepard_threshold", "number", "-", "0.98", "… and Γ_i/Γ_lat below this"},
     {"isph.free_surface.isolated_threshold", "number", "-", "0.2", "isolated (splash) particle if λ_min(B_i) is at most this"},
@@ -71,7 +72,7 @@ const CaseSchema &shared_case_schema() {
     {"isph.ppe.preconditioner", "choice", "-", "amg", "preconditioner: amg (hypre BoomerAMG) or jacobi"},
     {"isph.ppe.tolerance", "number", "-", "1.0e-8", "relative residual tolerance"},
     {"isph.ppe.max_iterations", "integer", "-", "1000", "iteration limit (not converging is an error)"},
-    {"isph.ppe.consistency_correction", "boolean", "-", "true", "first-moment correction of the PPE Laplacian with ∇p = ρ (g − a), exact for hydrostatic pressure under one-sided stencils"},
+    {"isph.ppe.consistency_correction", "boolean", "-", "true", "first-moment correction of the PPE Laplacian with the steady gradient ∇p = ρ (g + a_drag), exact for hydrostatic pressure and uniform seepage under one-sided stencils"},
     {"isph.ppe.amg_rebuild_factor", "number", "-", "1.5", "rebuild the AMG hierarchy when iterations exceed this times the count after the last rebuild"},
 
     {"reference.degree", "integer", "-", "2", "polynomial degree of the FE_Q head"},
@@ -96,13 +97,9 @@ const CaseSchema &shared_case_schema() {
 }
 
 std::string Range::interval() const {
-  auto bound = [](double v) {
-    std::string t = std::to_string(v);
-    t.erase(t.find_last_not_of('0') + 1);
-    if (!t.empty() && t.back() == '.') t.pop_back();
-    return t;
-  };
-  return std::string(min_open ? "(" : "[") + bound(min) + ", " + bound(max) + (max_open ? ")" : "]");
+  std::ostringstream s;
+  s << (min_open ? "(" : "[") << min << ", " << max << (max_open ? ")" : "]");
+  return s.str();
 }
 
 CaseSchema::CaseSchema(std::vector<KeySpec> keys) : keys_(std::move(keys)) {

@@ -78,6 +78,7 @@ double ProbeSampler<dim>::surface_elevation(double x) const {
     Vec<dim> probe = p.position[i];
     probe[0] = x;
     if (std::abs(grid.displacement(probe, p.position[i])[0]) > context_.d0) return;
+    // pow, not spacing_of_volume: the readings stay bit-identical with those before issue 9
     top = std::max(top, p.position[i][dim - 1] + 0.5 * std::pow(p.volume[i], 1.0 / dim));
   };
   // Every cell of the columns within d_0 of x (a periodic grid may list a column twice: max is idempotent).

@@ -32,7 +32,7 @@ bool scan_region_is_empty(const StepContext<dim> &context, const NeighbourList<d
 
 template <int dim>
 void classify(const StepContext<dim> &context, const NeighbourList<dim> &neighbours, const KernelSums<dim> &sums,
-              ParticleSet<dim> &p, FreeSurface &surface) {
+              const std::vector<Vec<dim>> &drag, ParticleSet<dim> &p, FreeSurface &surface) {
   const std::size_t n = p.size();
   const auto &fs = context.settings.free_surface;
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
@@ -49,7 +49,7 @@ void classify(const StepContext<dim> &context, const NeighbourList<dim> &neighbo
       if (fs.offset_dirichlet) {
         const double half_spacing = 0.5 * spacing_of_volume<dim>(p.volume[i]);
         const Vec<dim> gradient =
-            momentum_pressure_gradient<dim>(context.rho0, context.gravity, p.resistance[i], p.acceleration[i]);
+            momentum_pressure_gradient<dim>(context.rho0, context.gravity, drag[i], p.acceleration[i]);
         surface.pressure[i] = std::max(0.0, -gradient.dot(sums.normal[i]) * half_spacing);
       }
     }
@@ -59,7 +59,8 @@ void classify(const StepContext<dim> &context, const NeighbourList<dim> &neighbo
 
 template <int dim>
 void add_surface_band(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
-                      const KernelSums<dim> &sums, ParticleSet<dim> &p, FreeSurface &surface) {
+                      const KernelSums<dim> &sums, const std::vector<Vec<dim>> &drag, ParticleSet<dim> &p,
+                      FreeSurface &surface) {
   const double band = context.settings.free_surface.band_eigenvalue;
   if (band <= 0.0) return;
   const std::size_t n = p.size();
@@ -69,7 +70,7 @@ void add_surface_band(const StepContext<dim> &context, const NeighbourList<dim> 
     if (p.kind[i] != ParticleKind::fluid || surface.state[i] != SurfaceState::interior || sums.lambda_min[i] >= band)
       continue;
     const Vec<dim> gradient =
-        momentum_pressure_gradient<dim>(context.rho0, context.gravity, p.resistance[i], p.acceleration[i]);
+        momentum_pressure_gradient<dim>(context.rho0, context.gravity, drag[i], p.acceleration[i]);
     double weight = 0.0, sum = 0.0;
     for_each_pair(i, neighbours, context.grid, p.position, context.kernel.support(),
                   [&](std::uint32_t s, const Vec<dim> &r, double d) {
@@ -92,14 +93,15 @@ void add_surface_band(const StepContext<dim> &context, const NeighbourList<dim> 
 
 template <int dim>
 void detect_free_surface(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
-                         const KernelSums<dim> &sums, ParticleSet<dim> &particles, FreeSurface &surface) {
+                         const KernelSums<dim> &sums, const Prediction<dim> &prediction, ParticleSet<dim> &particles,
+                         FreeSurface &surface) {
   surface.state.assign(particles.size(), SurfaceState::interior);
   surface.pressure.assign(particles.size(), 0.0);
-  classify(context, neighbours, sums, particles, surface);
-  add_surface_band(context, neighbours, sums, particles, surface);
+  classify(context, neighbours, sums, prediction.drag_acceleration, particles, surface);
+  add_surface_band(context, neighbours, sums, prediction.drag_acceleration, particles, surface);
 }
 
 template void detect_free_surface(const StepContext<2> &, const NeighbourList<2> &, const KernelSums<2> &,
-                                  ParticleSet<2> &, FreeSurface &);
+                                  const Prediction<2> &, ParticleSet<2> &, FreeSurface &);
 
 }  // namespace isph

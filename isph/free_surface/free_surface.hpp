@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "isph/operators/kernel_sums.hpp"
+#include "isph/projection/predictor.hpp"
 
 namespace isph {
 
@@ -33,10 +34,12 @@ struct FreeSurface {
 /// surface candidate whatever its kernel sums say (formulation §12.4: N_min).
 constexpr double sparse_neighbourhood_fraction = 0.5;
 
-/// Classifies the fluid particles at the current (predicted) positions from their kernel sums and
-/// writes ParticleSet::free_surface.
+/// Classifies the fluid particles at the current (predicted) positions from their kernel sums; the
+/// Dirichlet pressures take the drag of the prediction and the particles' acceleration of the last
+/// step. Writes `surface` and, for output, ParticleSet::free_surface.
 template <int dim>
 void detect_free_surface(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
-                         const KernelSums<dim> &sums, ParticleSet<dim> &particles, FreeSurface &surface);
+                         const KernelSums<dim> &sums, const Prediction<dim> &prediction, ParticleSet<dim> &particles,
+                         FreeSurface &surface);
 
 }  // namespace isph

@@ -13,10 +13,11 @@ namespace isph {
 
 class LatticeTable {
  public:
-  /// Equal intervals on [φ_floor, 1] (formulation §8.4 suggests 64 points). Between nodes the
-  /// linear interpolation is within 4.2e-4 of the local lattice's Γ (Larese set-up, test
-  /// LatticeTable.InterpolatesTheShepardSumOfTheLocalLattice) — only particles in the 2h band of a
-  /// porous face sit there; at every node, every material's n_w among them, it is exact.
+  /// Equal intervals on [φ_floor, 1], 65 nodes (formulation §8.4 suggests about 64 points on
+  /// [min n_w, 1]). Between nodes the linear interpolation is off the local lattice's Γ by up to
+  /// 4.2e-4 (Larese set-up; LatticeTable.InterpolatesTheShepardSumOfTheLocalLattice prints it and
+  /// bounds it by 1e-3) — only particles in the 2h band of a porous face sit there; at every node,
+  /// every material's n_w among them, it is exact.
   static constexpr int intervals = 64;
 
   template <int dim>

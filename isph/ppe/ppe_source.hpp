@@ -15,7 +15,7 @@ namespace isph {
 struct PpeSource {
   std::vector<double> rhs;        ///< RHS_i [1/s]
   /// The part of RHS_i only a body of water with a free surface can satisfy (a change of its volume):
-  /// removed again where no known pressure reaches (ppe/floating_components.hpp).
+  /// removed again where no known pressure reaches (ppe/floating_components.cpp).
   std::vector<double> open_only;
 };
 

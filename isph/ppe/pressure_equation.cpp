@@ -149,7 +149,7 @@ template <int dim>
                   }
                 });
   if (context_.settings.ppe.consistency_correction)
-    b -= V[i] * moment.dot(momentum_pressure_gradient<dim>(rho0, context_.gravity, p.resistance[i]));
+    b -= V[i] * moment.dot(momentum_pressure_gradient<dim>(rho0, context_.gravity, s.prediction.drag_acceleration[i]));
   buffer.add(row, diagonal);
   rhs_[row] = b;
   solution_[row] = p.pressure[i];  // warm start from p^k

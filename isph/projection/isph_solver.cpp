@@ -42,8 +42,7 @@ LinearSolverSettings linear_solver_settings(const PpeSettings &ppe) {
 
 template <int dim>
 IsphSolver<dim>::IsphSolver(const Case &c, ParticleSet<dim> particles)
-    : case_(c),
-      context_(c),
+    : context_(c),
       schemes_(c.isph.schemes, context_),
       gradient_correction_(gradient_correction_of(schemes_)),
       pressure_equation_(context_, laplacian_of(schemes_, context_)),
@@ -52,7 +51,6 @@ IsphSolver<dim>::IsphSolver(const Case &c, ParticleSet<dim> particles)
   neighbours_.update(context_, particles_, false);
   evaluate_porous_state(context_, neighbours_.skeleton(), particles_.velocity, particles_, state_.porous);
   neighbours_.force_rebuild();  // the first step builds its lists as a restart does
-  next_dt_ = stable_time_step(context_, particles_);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -63,8 +61,9 @@ StepReport IsphSolver<dim>::advance() {
   StepReport report;
   const StepView<dim> v = view();
   StepState<dim> &s = state_;
-  s.dt = report.dt = next_dt_;
-  update_neighbours(step_ % case_.isph.reorder_interval == 0, report);  // 1. neighbours at r^k
+  // Δt from u^k (formulation §15; §11 computes it at the end of the previous step: the same number).
+  s.dt = report.dt = stable_time_step(context_, particles_);
+  update_neighbours(step_ % context_.settings.reorder_interval == 0, report);  // 1. neighbours at r^k
   {
     Stopwatch pairs(report.t_pairs);
     // 2.–3. State k: porous state, walls (with the ghost velocities of the viscous term), kernel
@@ -84,7 +83,7 @@ StepReport IsphSolver<dim>::advance() {
     // (1/φ)∇·(φ∇p) Laplacian fixes the statics but grows unstable at the interface within 2 s). The
     // same split as at walls (boundaries/wall_extrapolation.hpp).
     evaluate_state(s.prediction.u_star, s.prediction.u_old, false);
-    detect_free_surface(context_, neighbours_.all(), s.sums, particles_, s.surface);
+    detect_free_surface(context_, neighbours_.all(), s.sums, s.prediction, particles_, s.surface);
     build_ppe_source(v, schemes_, s.source);
   }
   solve_pressure(report);  // 6.–7. PPE, wall pressures
@@ -99,8 +98,7 @@ StepReport IsphSolver<dim>::advance() {
   for (const SurfaceState state : s.surface.state) report.surface_particles += state != SurfaceState::interior;
   time_ += s.dt;
   ++step_;
-  check_particles(context_, particles_, step_, time_);
-  next_dt_ = stable_time_step(context_, particles_);  // 11. the next Δt
+  check_particles(context_, particles_, step_, time_);  // 11. the state check
   return report;
 }
 
@@ -134,7 +132,7 @@ void IsphSolver<dim>::solve_pressure(StepReport &report) {
   if (!report.ppe.converged) {
     std::ostringstream s;
     s << "the pressure Poisson equation did not converge: relative residual " << report.ppe.relative_residual
-      << " after " << report.ppe.iterations << " iterations (tolerance " << case_.isph.ppe.tolerance << ")";
+      << " after " << report.ppe.iterations << " iterations (tolerance " << context_.settings.ppe.tolerance << ")";
     throw StepFailure(step_ + 1, time_ + state_.dt, StepFailure::no_particle, s.str());
   }
   pressure_equation_.scatter_solution(particles_.pressure);

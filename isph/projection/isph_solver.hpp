@@ -59,7 +59,6 @@ class IsphSolver {
   void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts);
   void solve_pressure(StepReport &report);
 
-  const Case &case_;
   StepContext<dim> context_;
   SchemeSet<dim> schemes_;
   GradientCorrection<dim> gradient_correction_;
@@ -70,7 +69,6 @@ class IsphSolver {
   StepState<dim> state_;
   double time_ = 0.0;
   long step_ = 0;
-  double next_dt_ = 0.0;  ///< Δt of the next step (formulation §15), from the current velocities
 };
 
 }  // namespace isph

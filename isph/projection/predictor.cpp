@@ -19,6 +19,7 @@ void predict(const StepContext<dim> &context, const NeighbourList<dim> &neighbou
   auto &u_star = prediction.u_star;
   u_star = u;
   prediction.drag_factor.assign(n, 1.0);
+  prediction.drag_acceleration.assign(n, Vec<dim>::Zero());
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
@@ -33,7 +34,8 @@ void predict(const StepContext<dim> &context, const NeighbourList<dim> &neighbou
     const PointImplicitDrag drag = PointImplicitDrag::at<dim>(rates.drag_c1[i], rates.drag_c2[i], u[i]);
     u_star[i] = (u[i] + dt * other) / drag.factor(dt);
     prediction.drag_factor[i] = drag.factor(dt);
-    p.resistance[i] = drag.acceleration<dim>(u[i]);
+    prediction.drag_acceleration[i] = drag.acceleration<dim>(u[i]);
+    p.resistance[i] = prediction.drag_acceleration[i];
   }
   prediction.x_old = x;
   prediction.u_old = u;

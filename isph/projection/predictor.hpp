@@ -18,10 +18,11 @@ struct Prediction {
   std::vector<Vec<dim>> u_old;       ///< u^k
   std::vector<Vec<dim>> u_star;      ///< u*
   std::vector<double> drag_factor;   ///< 1 + Δt c of each particle (1 where there is no drag)
+  std::vector<Vec<dim>> drag_acceleration;  ///< a_drag = −c u^k (0 where there is no drag) [m/s²]
 };
 
-/// Writes `prediction`, the drag acceleration (ParticleSet::resistance) and moves fluid and buffer
-/// particles to r*.
+/// Writes `prediction` (and its drag acceleration to ParticleSet::resistance, for output) and moves
+/// fluid and buffer particles to r*.
 template <int dim>
 void predict(const StepContext<dim> &context, const NeighbourList<dim> &neighbours, const PorousRates &rates,
              const WallState<dim> &walls, double dt, ParticleSet<dim> &particles, Prediction<dim> &prediction);

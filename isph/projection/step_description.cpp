@@ -56,8 +56,9 @@ std::vector<StageDescription> describe_step(const Case &c) {
   d.push_back({"predictor", "formulation §11 step 4", predictor});
   d.push_back({"free surface", "formulation §12.4",
                {"λ_min(B_i) < " + number(s.free_surface.eigenvalue_threshold) + " and Γ/Γ_lat < " +
-                    number(s.free_surface.shepard_threshold) + ", then the scan region — Marrone et al. (2010), "
-                    "J. Comput. Phys. 229:3652",
+                    number(s.free_surface.shepard_threshold) + ", or fewer than half the lattice neighbours, then the "
+                    "scan region — Marrone et al. (2010), J. Comput. Phys. 229:3652; isolated if λ_min ≤ " +
+                    number(s.free_surface.isolated_threshold),
                 std::string(s.free_surface.offset_dirichlet ? "offset Dirichlet pressure [derived]" : "p = 0 on the surface") +
                     (s.free_surface.band_eigenvalue > 0 ? ", surface band [derived]" : "")}});
   auto source = methods_of(c, SchemeRole::divergence_estimate,

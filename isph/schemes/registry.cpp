@@ -50,6 +50,24 @@ const char *to_string(SchemeRole role) {
   return "?";
 }
 
+bool replaces_default(SchemeRole role) {
+  return role == SchemeRole::divergence_estimate || role == SchemeRole::laplacian ||
+         role == SchemeRole::gradient_correction;
+}
+
+void check_scheme_roles(const Case &c) {
+  for (const SchemeEntry &e : scheme_registry()) {
+    if (!replaces_default(e.info.role) || !e.active(c.isph.schemes)) continue;
+    for (const SchemeEntry &other : scheme_registry()) {
+      if (&other == &e) break;
+      if (other.info.role == e.info.role && other.active(c.isph.schemes))
+        c.fail(std::string(e.info.keys.front().path), std::string(e.info.name) + " and " + std::string(other.info.name) +
+                                                          " both provide the " + to_string(e.info.role) +
+                                                          " and the step takes one; switch one off");
+    }
+  }
+}
+
 bool SchemeEntry::active(const SchemeSettings &settings) const {
   const KeySpec &switch_key = info.keys.front();
   return switch_key.type == "boolean" ? settings.boolean(switch_key.path) : settings.number(switch_key.path) != 0.0;

@@ -13,6 +13,12 @@ namespace isph {
 /// (it fixes the order in which PPE source terms are summed, so it is part of the results).
 const std::vector<SchemeEntry> &scheme_registry();
 
+/// Whether the step calls one scheme of the role (it replaces the role's default), not all of them.
+bool replaces_default(SchemeRole role);
+/// Refuses a case that switches on two schemes of a role that takes one (CaseError at the second's
+/// switch key).
+void check_scheme_roles(const Case &c);
+
 /// The case keys of all registered schemes, in registry order.
 std::vector<KeySpec> scheme_case_keys();
 /// Their table in docs/case-format.md (| key | type | unit | default | meaning |).
@@ -36,11 +42,6 @@ class SchemeSet {
   template <typename F>
   void for_each(SchemeRole role, F &&f) const {
     for (const Active &a : active_)
-      if (a.entry->info.role == role) f(*a.scheme);
-  }
-  template <typename F>
-  void for_each_mutable(SchemeRole role, F &&f) {
-    for (Active &a : active_)
       if (a.entry->info.role == role) f(*a.scheme);
   }
   /// Calls f(scheme) for every active scheme.

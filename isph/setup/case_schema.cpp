@@ -10,11 +10,15 @@ const CaseSchema &case_schema() {
 }
 
 Case load_case(const std::string &file, const std::vector<std::string> &overrides) {
-  return load_case(file, overrides, case_schema());
+  Case c = load_case(file, overrides, case_schema());
+  check_scheme_roles(c);
+  return c;
 }
 
 Case load_case_from_text(const std::string &yaml, const std::string &file, const std::vector<std::string> &overrides) {
-  return load_case_from_text(yaml, file, overrides, case_schema());
+  Case c = load_case_from_text(yaml, file, overrides, case_schema());
+  check_scheme_roles(c);
+  return c;
 }
 
 }  // namespace isph

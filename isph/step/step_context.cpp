@@ -41,8 +41,7 @@ std::vector<double> porosities(const Case &c) {
 
 template <int dim>
 StepContext<dim>::StepContext(const Case &c)
-    : case_(c),
-      settings(c.isph),
+    : settings(c.isph),
       domain(domain_of<dim>(c)),
       kernel(c.smoothing_length()),
       grid(domain, c.neighbour_cell_size(), periodicity<dim>(c)),

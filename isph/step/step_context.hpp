@@ -15,7 +15,6 @@ template <int dim>
 struct StepContext {
   explicit StepContext(const Case &c);
 
-  const Case &case_;
   const IsphSettings &settings;
   Box<dim> domain;          ///< particles leaving it stop the run
   WendlandQuintic<dim> kernel;

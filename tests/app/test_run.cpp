@@ -96,8 +96,9 @@ void expect_restart_bit_identical(const std::string &case_file, double stop, dou
 
 TEST(IsphRun, RestartIsBitIdenticalToAnUninterruptedRun) { expect_restart_bit_identical(dam_break, 0.05, 0.12, "restart_dam"); }
 
-// The porous state, the drag and the acceleration (the offset surface pressure) all enter the next
-// step: a still two-layer column checks that the checkpoint carries them.
+// A porous case restarts bit-identically too: the acceleration of the last step (read by the offset
+// surface pressure) is checkpointed with every other field, and the porous state the step
+// recomputes from the positions comes out the same.
 TEST(IsphRun, PorousRestartIsBitIdenticalToAnUninterruptedRun) {
   expect_restart_bit_identical(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml", 0.05, 0.12,
                                "restart_layers");
@@ -105,7 +106,7 @@ TEST(IsphRun, PorousRestartIsBitIdenticalToAnUninterruptedRun) {
 
 // The fluid volume Σ φ_i V_i = N V_0 holds exactly once the solver has evaluated φ; the start value
 // is taken after that evaluation (before issue 9 it was taken from the layout's zone porosities,
-// and a still two-layer column reported a 1.4 % "loss").
+// and a still two-layer column reported 0.442 m² at the start and 0.440 m² = N V_0 at the end).
 TEST(IsphRun, FluidVolumeAtTheStartIsTheConservedOne) {
   const fs::path out = fresh_directory("run_volume");
   std::vector<std::string> a = run_args(out, 0.02);

@@ -115,5 +115,18 @@ TEST(Schema, SchemeKeysComeFromTheRegistry) {
   EXPECT_EQ(case_schema().contributed().size(), scheme_case_keys().size());
 }
 
+// What the registry's rows must satisfy: unique names, a citation, and a first key that switches
+// the scheme (boolean, or a number that is 0 when off).
+TEST(Schema, EveryRegisteredSchemeHasANameACitationAndASwitch) {
+  std::set<std::string> names;
+  for (const SchemeEntry &e : scheme_registry()) {
+    EXPECT_TRUE(names.insert(std::string(e.info.name)).second) << e.info.name;
+    EXPECT_FALSE(e.info.citation.empty()) << e.info.name;
+    ASSERT_FALSE(e.info.keys.empty()) << e.info.name;
+    EXPECT_TRUE(e.info.keys.front().type == "boolean" || e.info.keys.front().type == "number") << e.info.name;
+    EXPECT_NE(e.make_2d, nullptr) << e.info.name;
+  }
+}
+
 }  // namespace
 }  // namespace isph

@@ -16,13 +16,16 @@ import sys
 import h5py
 import numpy as np
 
-FIELDS = ["position", "velocity", "pressure", "volume", "volume_fraction", "free_surface"]
+FIELDS = ["position", "velocity", "pressure", "volume", "mass", "volume_fraction", "free_surface", "resistance"]
+# Compared at fluid particles only: before issue 9 the drag acceleration of other particles was
+# never written (its memory was uninitialised).
+FLUID_ONLY = {"resistance"}
 
 
 def load(path):
     with h5py.File(path, "r") as f:
         order = np.argsort(f["id"][...])
-        state = {name: f[name][...][order] for name in ["id", "kind"] + FIELDS}
+        state = {name: f[name][...][order] for name in ["id", "kind"] + FIELDS if name in f}
         state["step"] = int(f.attrs["step"])
         state["time"] = float(f.attrs["time"])
     return state
@@ -41,9 +44,13 @@ def main():
         print(f"not comparable: steps {old['step']} / {new['step']}, {len(old['id'])} / {len(new['id'])} particles")
         return 2
     rows, worst = [], 0.0
+    fluid = old["kind"] == 0
     for name in FIELDS:
-        a, b = old[name].astype(np.float64), new[name].astype(np.float64)
-        identical = np.array_equal(old[name], new[name])
+        if name not in old or name not in new:
+            continue
+        a_raw, b_raw = (old[name][fluid], new[name][fluid]) if name in FLUID_ONLY else (old[name], new[name])
+        a, b = a_raw.astype(np.float64), b_raw.astype(np.float64)
+        identical = np.array_equal(a_raw, b_raw)
         difference = float(np.max(np.abs(a - b))) if a.size else 0.0
         scale = float(np.max(np.abs(a))) if a.size else 0.0
         relative = difference / scale if scale > 0 else difference

@@ -1,6 +1,6 @@
 // The regression driver of the particle solver (issue 9): runs a case for a fixed number of steps
-// and writes the full particle state (ids, kinds, positions, velocities, pressures, volumes, fluid
-// fractions, surface flags) to HDF5, so that two builds — before and after a change that must not
+// and writes the particle state both builds share (ids, kinds, positions, velocities, pressures,
+// volumes, masses, fluid fractions, surface flags, drag accelerations) to HDF5, so that two builds — before and after a change that must not
 // change behaviour — can be compared field by field (tests/regression/compare_states.py). The same
 // source builds against the current tree and against older commits (scripts/regression-check.sh),
 // hence the __has_include switch.
@@ -76,6 +76,8 @@ int main(int argc, char **argv) {
   f.write("velocity", flatten(p.velocity), 2);
   f.write("pressure", p.pressure);
   f.write("volume", p.volume);
+  f.write("mass", p.mass);
+  f.write("resistance", flatten(p.resistance), 2);
   f.write("volume_fraction", p.volume_fraction);
   f.write("free_surface", p.free_surface);
   std::printf("%s: %ld steps to t = %.9g s, %ld PPE iterations -> %s\n", c.name.c_str(), solver.step(), solver.time(),

@@ -116,7 +116,7 @@ TEST(LatticeTable, InterpolatesTheShepardSumOfTheLocalLattice) {
   const double d0 = 0.02, n = 0.41, floor = 0.5 * n;
   const WendlandQuintic<2> kernel(1.2 * std::sqrt(d0 * d0 / n));
   const LatticeTable table(kernel, d0, floor, {n}, true);
-  auto direct = [&](double phi) { return lattice_sums(kernel, d0 / std::sqrt(phi)).shepard; };
+  auto direct = [&](double phi) { return lattice_sums(kernel, d0 * std::pow(phi, -1.0 / 2)).shepard; };
   EXPECT_EQ(table.shepard(n), direct(n));
   EXPECT_EQ(table.shepard(1.0), direct(1.0));
   double worst = 0.0;
