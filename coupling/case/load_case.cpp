@@ -108,7 +108,7 @@ class CaseReader {
     read_domain(c);
     read_materials(c);
     read_isph(c);
-    read_contributed(c, schema_);
+    read_contributed(c);
     read_regions(c);
     read_walls(c);
     read_boundaries(c);
@@ -321,8 +321,8 @@ class CaseReader {
 
   /// The keys a solver component contributed to the schema (the particle solver's schemes), read
   /// by their declared type and range into IsphSettings::schemes.
-  void read_contributed(Case &c, const CaseSchema &schema) {
-    for (const KeySpec &k : schema.contributed()) {
+  void read_contributed(Case &c) {
+    for (const KeySpec &k : schema_.contributed()) {
       const std::string path(k.path);
       const Field f = leaf(root_, path);
       if (k.type == "boolean") {
@@ -467,7 +467,7 @@ class CaseReader {
         s << "the periodic " << (axis == 0 ? "x" : "y") << " direction is " << length
           << " m long, less than three neighbour cells of 2h + skin = " << cell << " m; make domain.max."
           << (axis == 0 ? "x" : "y") << " − domain.min." << (axis == 0 ? "x" : "y") << " at least " << 3 * cell
-          << " m (or coarsen isph.particle_spacing)";
+          << " m (or refine isph.particle_spacing: the cells scale with h)";
         root_.section("domain").get("max").fail(s.str());
       }
     }

@@ -3,12 +3,12 @@
 #include <filesystem>
 
 #include "coupling/case/case.hpp"
-#include "isph/setup/case_schema.hpp"
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/app/exit_codes.hpp"
 #include "isph/app/setup_report.hpp"
 #include "isph/io/atomic_file.hpp"
 #include "isph/io/particle_snapshot.hpp"
+#include "isph/setup/case_schema.hpp"
 #include "isph/setup/initial_particles.hpp"
 
 namespace isph {

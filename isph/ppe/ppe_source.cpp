@@ -13,10 +13,10 @@ void build_ppe_source(const StepView<dim> &v, const SchemeSet<dim> &schemes, Ppe
   if (const Scheme<dim> *estimate = schemes.only(SchemeRole::divergence_estimate)) {
     estimate->estimate_divergence(v, source.rhs);
   } else {
-    // Shao & Lo (2003): the relative compression of the predicted positions per time step.
+    // Shao & Lo (2003): the relative compression −ε* of the predicted positions per time step.
+    density_deviation(v.state.sums, p, v.context.lattice, source.rhs);
     for (std::size_t i = 0; i < n; ++i)
-      if (p.kind[i] == ParticleKind::fluid)
-        source.rhs[i] = -(v.state.sums.shepard[i] / v.context.lattice.shepard(p.volume_fraction[i]) - 1.0) / v.state.dt;
+      if (p.kind[i] == ParticleKind::fluid) source.rhs[i] = -source.rhs[i] / v.state.dt;
   }
   if (v.context.volume_variation())
     for (std::size_t i = 0; i < n; ++i)
