@@ -1,5 +1,6 @@
-# What both solvers share (the case and its geometry) and, later, what joins their results.
+# What both solvers share (the case and its geometry) and what joins their results (comparison/).
 add_subdirectory(geometry)
 add_subdirectory(materials)
 add_subdirectory(case)
 add_subdirectory(discretisation)
+add_subdirectory(comparison)

@@ -27,7 +27,7 @@ add_library(isph_solver
   kernel/lattice_sums.cpp kernel/lattice_table.cpp
   step/step_context.cpp
   porous/porous_state.cpp
-  boundaries/wall_extrapolation.cpp
+  boundaries/wall_extrapolation.cpp boundaries/open_boundaries.cpp
   operators/kernel_sums.cpp operators/velocity_divergence.cpp
   free_surface/free_surface.cpp
   ppe/ppe_source.cpp ppe/pressure_equation.cpp ppe/floating_components.cpp
@@ -39,21 +39,22 @@ target_include_directories(isph_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(isph_solver PUBLIC isph_case isph_ppe OpenMP::OpenMP_CXX)
 
 # A run's starting point: the complete case schema (with the schemes' keys) and the initial particles.
-add_library(isph_setup setup/case_schema.cpp setup/initial_particles.cpp)
+add_library(isph_setup setup/case_schema.cpp setup/initial_particles.cpp setup/seepage_start.cpp)
 target_include_directories(isph_setup PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(isph_setup PUBLIC isph_solver isph_particle_layout)
+target_link_libraries(isph_setup PUBLIC isph_solver isph_particle_layout PRIVATE isph_reference)
 
 # The run driver: time loop, outputs, probes, checkpoints.
-add_library(isph_run run/simulation.cpp run/run_outputs.cpp)
+add_library(isph_run run/simulation.cpp run/run_outputs.cpp run/steady_state.cpp)
 target_include_directories(isph_run PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(isph_run PUBLIC isph_solver isph_setup isph_io PRIVATE isph_build_info nlohmann_json::nlohmann_json)
+target_link_libraries(isph_run PUBLIC isph_solver isph_setup isph_io nlohmann_json::nlohmann_json PRIVATE isph_build_info)
 
 # The command line; `isph seepage` through the deal.II-free reference/seepage.hpp.
 add_library(isph_app app/cli.cpp app/check_command.cpp app/run_command.cpp app/schemes_command.cpp
-            app/setup_report.cpp app/seepage_command.cpp)
+            app/setup_report.cpp app/seepage_command.cpp app/compare_command.cpp)
 target_include_directories(isph_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(isph_app PUBLIC isph_run isph_setup isph_io nlohmann_json::nlohmann_json
-                      PRIVATE isph_build_info CLI11::CLI11 isph_reference)
+                      PRIVATE isph_build_info CLI11::CLI11 isph_reference isph_comparison)
+target_compile_definitions(isph_app PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(isph app/main.cpp)
 target_link_libraries(isph PRIVATE isph_app)

@@ -26,8 +26,8 @@ isph_test(test_coupling
 isph_test(test_solver
   SOURCES solver/test_kernel.cpp solver/test_neighbours.cpp solver/test_linear_solvers.cpp
           solver/test_pressure_equation.cpp solver/test_state_check.cpp solver/test_probes.cpp
-          io/test_particle_fields.cpp
-  LIBRARIES isph_solver isph_setup isph_io)
+          solver/test_open_boundaries.cpp io/test_particle_fields.cpp
+  LIBRARIES isph_solver isph_setup isph_io isph_run)
 
 # Verification of the solver against closed forms and data (longer runs).
 isph_test(test_verification
@@ -40,7 +40,7 @@ isph_test(test_porous
   LIBRARIES isph_solver isph_setup)
 
 isph_test(test_isph
-  SOURCES io/test_snapshot.cpp app/test_cli.cpp app/test_run.cpp
+  SOURCES io/test_snapshot.cpp app/test_cli.cpp app/test_run.cpp app/test_rockfill_dam.cpp
   LIBRARIES isph_app)
 
 isph_test(test_reference

@@ -54,6 +54,7 @@ struct Inflow {
   Vec2 start, end;        ///< inlet segment; the fluid enters to its left
   double unit_discharge;  ///< q [m²/s]
   int layers = 0;         ///< buffer columns (0 = auto: enough for 2h)
+  double max_velocity;    ///< largest accepted inlet velocity U_in [m/s] (formulation §14.2)
 };
 
 struct Outflow {
@@ -110,6 +111,20 @@ struct FreeSurfaceSettings {
   double band_eigenvalue;  ///< surface band: interior particles with λ_min(B) below this (0: none)
 };
 
+/// When a run with an inflow counts as steady (formulation §14.3, docs/open-boundaries.md).
+struct SteadyStateSettings {
+  double window;               ///< [s] running means over this window ...
+  double tolerance;            ///< [m] ... change less than this between consecutive windows
+  double discharge_tolerance;  ///< |mean Q_out − q| / q over the last window below this
+  bool stop;                   ///< end the run when steady
+};
+
+/// Where the water is at t = 0.
+enum class InitialState {
+  regions,  ///< the case's fluid regions (for a dam with an inflow: the empty reservoir)
+  seepage,  ///< the FE steady state: reservoir to the FE upstream level, the dam below its phreatic line
+};
+
 struct IsphSettings {
   double particle_spacing;  ///< d_0 [m]
   double skeleton_spacing;  ///< d_s [m] (defaults to d_0/2)
@@ -126,6 +141,8 @@ struct IsphSettings {
   bool volume_variation;
   bool phi_weighted_viscosity;  ///< (ν/φ)∇·(φ∇u) rather than ν∇²u
   SchemeSettings schemes;       ///< HS, HL, ECS, GC, DS, … (isph/schemes/registry.cpp)
+  InitialState initial_state = InitialState::regions;
+  SteadyStateSettings steady_state;
   FreeSurfaceSettings free_surface;
   PpeSettings ppe;
 };
@@ -183,6 +200,11 @@ struct Case {
   int layers_for_support() const;
   /// Cell size of the particle solver's neighbour grid: the Verlet search radius 2h + skin.
   double neighbour_cell_size() const;
+  /// Particles per buffer column: the inlet length in whole spacings (at least one).
+  long inlet_particles() const;
+  /// U_in = q / (inlet_particles · d_0): the converted particles carry V_0 each, so the fluid volume
+  /// entering is exactly q per unit time even when the inlet is not a whole number of spacings long.
+  double inflow_speed() const;
 
   /// Where a key (concrete dotted path, e.g. "regions.dam.polygon") was given, so that checks
   /// made after loading (particle layout, solver set-up) can point at the file and line.

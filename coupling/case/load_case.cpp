@@ -20,6 +20,15 @@ double Case::min_porosity() const {
   return m;
 }
 
+long Case::inlet_particles() const {
+  const Inflow &in = boundaries.inflow.value();
+  return std::max(1L, std::lround((in.end - in.start).norm() / isph.particle_spacing));
+}
+
+double Case::inflow_speed() const {
+  return boundaries.inflow.value().unit_discharge / (static_cast<double>(inlet_particles()) * isph.particle_spacing);
+}
+
 double Case::reference_volume() const { return std::pow(isph.particle_spacing, dimension); }
 
 double Case::smoothing_length() const {
@@ -225,6 +234,7 @@ class CaseReader {
       inflow.end = ends[1];
       inflow.unit_discharge = in.get("unit_discharge").positive();
       inflow.layers = read_layers(in.get("layers"));
+      inflow.max_velocity = in.get("max_velocity").positive();
       c.boundaries.inflow = inflow;
     }
     if (b.has("outflow")) {
@@ -278,6 +288,19 @@ class CaseReader {
     i.probe_interval = probe.defined() ? probe.positive() : std::min(0.1, i.output_interval);
     i.volume_variation = s.get("volume_variation").boolean();
     i.phi_weighted_viscosity = s.get("viscous_form").choice({"phi_weighted", "plain"}) == "phi_weighted";
+    i.initial_state = s.get("initial_state").choice({"regions", "seepage"}) == "seepage" ? InitialState::seepage
+                                                                                       : InitialState::regions;
+    const Field steady = s.section("steady_state");
+    const Field window = steady.get("window");
+    i.steady_state.window = window.positive();
+    if (i.steady_state.window < 10.0 * i.probe_interval)
+      window.fail("a steady-state window of " + window.found() + " s holds fewer than 10 probe records (isph.probe_interval = " +
+                  std::to_string(i.probe_interval) + " s); lengthen it");
+    i.steady_state.tolerance = steady.get("tolerance").positive();
+    const Field discharge = steady.get("discharge_tolerance");
+    i.steady_state.discharge_tolerance = discharge.positive();
+    if (i.steady_state.discharge_tolerance >= 1.0) discharge.fail("expected a fraction below 1, found " + discharge.found());
+    i.steady_state.stop = steady.get("stop").boolean();
 
     const Field fs = s.section("free_surface");
     i.free_surface.offset_dirichlet = fs.get("dirichlet").choice({"offset", "zero"}) == "offset";
@@ -472,11 +495,60 @@ class CaseReader {
       }
     }
 
+    check_open_boundaries(c);
+
     const bool has_water = c.boundaries.inflow.has_value() ||
                            std::any_of(c.regions.begin(), c.regions.end(),
                                        [](const Region &r) { return r.kind == RegionKind::fluid; });
     if (!has_water)
       root_.section("regions").fail_at_key("the case has no water: add a region of kind fluid or boundaries.inflow");
+  }
+
+  /// The inlet velocity below its limit, the outflow plane downstream of the inlet (formulation §14).
+  void check_open_boundaries(const Case &c) const {
+    const Field b = root_.section("boundaries");
+    if (c.boundaries.inflow) {
+      const Inflow &in = *c.boundaries.inflow;
+      const double u_in = c.inflow_speed();
+      if (u_in > in.max_velocity) {
+        std::ostringstream s;
+        s << "q = " << in.unit_discharge << " m²/s through the " << (in.end - in.start).norm()
+          << " m inlet needs U_in = " << u_in << " m/s, above the stable limit boundaries.inflow.max_velocity = "
+          << in.max_velocity << " m/s (formulation §14.2); lengthen the inlet segment";
+        b.section("inflow").get("unit_discharge").fail(s.str());
+      }
+    }
+    if (c.boundaries.inflow) {
+      // A wall that continues the inlet must have its fluid on the inlet's fluid side: an inlet
+      // given the wrong way round would push the water into the wall's solid side.
+      const Inflow &in = *c.boundaries.inflow;
+      const Vec2 t = (in.end - in.start).normalized(), inlet_normal(-t.y(), t.x());
+      const double near = 0.5 * c.isph.particle_spacing;
+      for (const Wall &w : c.walls) {
+        const std::vector<Vec2> &v = w.polyline.vertices();
+        for (std::size_t k = 0; k + 1 < v.size(); ++k) {
+          const bool touches = (v[k] - in.start).norm() < near || (v[k] - in.end).norm() < near ||
+                               (v[k + 1] - in.start).norm() < near || (v[k + 1] - in.end).norm() < near;
+          if (!touches) continue;
+          const Vec2 d = (v[k + 1] - v[k]).normalized();
+          const Vec2 fluid_side = (w.fluid_on_left ? 1.0 : -1.0) * Vec2(-d.y(), d.x());
+          if (fluid_side.dot(inlet_normal) < -0.5)
+            b.section("inflow").get("segment").fail(
+                "the inlet's fluid side (the left of [start, end]) faces the solid side of wall '" + w.name +
+                "', which continues it; the inlet is not on the fluid side of the wall: swap its end points");
+        }
+      }
+    }
+    if (c.boundaries.inflow && c.boundaries.outflow) {
+      const Inflow &in = *c.boundaries.inflow;
+      const double inlet_x = std::max(in.start.x(), in.end.x());
+      if (c.boundaries.outflow->x <= inlet_x) {
+        std::ostringstream s;
+        s << "the outflow plane x = " << c.boundaries.outflow->x << " m lies upstream of the inlet (x = " << inlet_x
+          << " m); fluid enters at the inlet and leaves downstream of it";
+        b.section("outflow").get("x").fail(s.str());
+      }
+    }
   }
 
   const CaseSchema &schema_;

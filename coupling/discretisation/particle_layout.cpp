@@ -1,6 +1,7 @@
 #include "coupling/discretisation/particle_layout.hpp"
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -70,9 +71,12 @@ class LayoutBuilder {
  public:
   explicit LayoutBuilder(const Case &c) : c_(c), solid_(c) {}
 
-  ParticleLayout build() {
-    for (std::size_t r = 0; r < c_.regions.size(); ++r)
-      if (c_.regions[r].kind == RegionKind::fluid) add_fluid(r);
+  ParticleLayout build(const WaterPredicate *water = nullptr) {
+    if (water)
+      add_water(*water);
+    else
+      for (std::size_t r = 0; r < c_.regions.size(); ++r)
+        if (c_.regions[r].kind == RegionKind::fluid) add_fluid(r);
     if (c_.boundaries.inflow) add_buffer(*c_.boundaries.inflow);
     add_walls();
     add_skeleton();
@@ -136,23 +140,84 @@ class LayoutBuilder {
     }
   }
 
+  // Water given by a predicate: the same lattices as add_fluid, over the whole domain, skipping
+  // solids and the buffer's side of the inlet. The porous zones' fitted lattices go first; a clear-
+  // water point closer than 3/4 d_0 to one of their particles is left out, since along a face that
+  // is not a lattice line the two lattices would otherwise place near-coincident pairs (at d_0 =
+  // 0.02 m such a pair at the upstream face of the rockfill dam threw a particle out of the domain
+  // within 0.2 s).
+  void add_water(const WaterPredicate &water) {
+    const double d0 = c_.isph.particle_spacing;
+    auto upstream_of_inlet = [&](const Vec2 &p) {
+      if (!c_.boundaries.inflow) return false;
+      const Inflow &in = *c_.boundaries.inflow;
+      return (p - in.start).dot(left_normal((in.end - in.start).normalized())) < 0.0;
+    };
+    auto free = [&](const Vec2 &p) { return !solid_.find(p) && !upstream_of_inlet(p) && water(p); };
+    std::map<std::pair<long, long>, std::vector<Vec2>> porous_cells;  // the porous water by d_0 cell
+    auto cell_of = [&](const Vec2 &p) {
+      return std::pair<long, long>(std::lround(std::floor(p.x() / d0)), std::lround(std::floor(p.y() / d0)));
+    };
+    for (const Region &zone : c_.regions) {
+      if (zone.kind != RegionKind::porous) continue;
+      const double n = c_.materials[zone.material].porosity;
+      const double d = c_.isph.volume_variation ? d0 * std::pow(n, -1.0 / c_.dimension) : d0;
+      const Box<2> box = zone.polygon.bounding_box();
+      const auto [dx, dy] = fitted_cell(box.extent(), d);
+      for (double y = box.min.y() + 0.5 * dy; y < box.max.y(); y += dy)
+        for (double x = box.min.x() + 0.5 * dx; x < box.max.x(); x += dx) {
+          const Vec2 p(x, y);
+          if (!zone.polygon.contains(p) || !free(p)) continue;
+          add(p, ParticleKind::fluid, zone.material, std::sqrt(dx * dy), 0);
+          porous_cells[cell_of(p)].push_back(p);
+        }
+    }
+    auto near_porous_water = [&](const Vec2 &p) {
+      const auto [i, j] = cell_of(p);
+      for (long a = i - 1; a <= i + 1; ++a)
+        for (long b = j - 1; b <= j + 1; ++b)
+          if (const auto it = porous_cells.find({a, b}); it != porous_cells.end())
+            for (const Vec2 &q : it->second)
+              if ((q - p).norm() < 0.75 * d0) return true;
+      return false;
+    };
+    for_lattice_points(c_.domain, c_.isph.lattice_origin, d0, [&](const Vec2 &p, long, long) {
+      for (const Region &z : c_.regions)
+        if (z.kind == RegionKind::porous && z.polygon.covers(p)) return;
+      if (free(p) && !near_porous_water(p)) add(p, ParticleKind::fluid, -1, d0, 0);
+    });
+  }
+
   // Inflow buffer (formulation §14.2): columns behind the inlet segment, the first column half a
-  // spacing upstream of it; U_in = q / L so that the columns carry exactly q.
+  // spacing upstream of it, moving at U_in = q / (m d_0) so that the m particles of a column, which
+  // enter as fluid of volume V_0 = d_0² each, carry exactly q.
   void add_buffer(const Inflow &in) {
     const double d0 = c_.isph.particle_spacing;
     const Vec2 t = (in.end - in.start).normalized();
     const Vec2 n = left_normal(t);  // into the fluid
     const double length = (in.end - in.start).norm();
-    const long m = std::max(1L, std::lround(length / d0));
+    const long m = c_.inlet_particles();
     const double dt = length / static_cast<double>(m);
     const int columns = layers_of(c_, in.layers);
     for (int col = 0; col < columns; ++col)
       for (long k = 0; k < m; ++k) {
         const Vec2 p = in.start + (k + 0.5) * dt * t - (col + 0.5) * d0 * n;
         if (auto hit = solid_.find(p)) reaches_into_wall("boundaries.inflow.segment", "the inflow buffer", p, *hit);
+        if (!c_.domain.contains(p, 0.0))
+          c_.fail("boundaries.inflow.segment", "the inflow buffer (the segment's right side, " + std::to_string(columns) +
+                                                   " columns deep) leaves the domain at " + format_point(p));
         add(p, ParticleKind::buffer, -1, std::sqrt(dt * d0), col, n);
       }
-    layout_.inflow_velocity = (in.unit_discharge / length) * n;
+    // The water must enter fluid space: half a spacing downstream of the inlet is not a solid.
+    for (long k = 0; k < m; ++k) {
+      const Vec2 p = in.start + (k + 0.5) * dt * t + 0.5 * d0 * n;
+      if (auto hit = solid_.find(p))
+        reaches_into_wall("boundaries.inflow.segment", "the water entering through the inlet (its left side)", p, *hit);
+      if (!c_.domain.contains(p, 0.0))
+        c_.fail("boundaries.inflow.segment", "the water entering through the inlet (its left side) leaves the domain at " +
+                                                 format_point(p) + "; give the segment with the fluid on its left");
+    }
+    layout_.inflow_velocity = c_.inflow_speed() * n;
   }
 
   // Wall and dummy particles: d_0 lattice points within the wall thickness behind each wall
@@ -256,5 +321,7 @@ std::optional<SolidMap::Hit> SolidMap::find(const Vec2 &p) const {
 }
 
 ParticleLayout make_particle_layout(const Case &c) { return LayoutBuilder(c).build(); }
+
+ParticleLayout make_particle_layout(const Case &c, const WaterPredicate &water) { return LayoutBuilder(c).build(&water); }
 
 }  // namespace isph

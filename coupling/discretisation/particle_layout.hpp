@@ -7,6 +7,7 @@
 // exactly half a spacing from the first fluid row and the first wall row, and a filled polygon whose
 // edges lie on lattice lines holds exactly area/d² particles.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -40,6 +41,13 @@ struct ParticleLayout {
 /// Builds the layout. Throws CaseError (at the offending key) if a fluid region or the inflow
 /// buffer reaches into a wall.
 ParticleLayout make_particle_layout(const Case &c);
+
+/// Where the water starts when it is not the case's fluid regions (isph.initial_state: seepage).
+using WaterPredicate = std::function<bool(const Vec2 &)>;
+
+/// The layout with water wherever `water` holds: on the d_0 lattice in clear water and on each porous
+/// zone's fitted lattice (formulation §5.5) inside it, outside solids and the buffer.
+ParticleLayout make_particle_layout(const Case &c, const WaterPredicate &water);
 
 /// Whether a point lies inside a solid: inside a wall region, or behind a wall polyline within its
 /// layer thickness.

@@ -10,13 +10,17 @@
 #include "isph/io/particle_snapshot.hpp"
 #include "isph/setup/case_schema.hpp"
 #include "isph/setup/initial_particles.hpp"
+#include "isph/setup/seepage_start.hpp"
 
 namespace isph {
 
 int run_check(const CheckOptions &options, std::ostream &out, std::ostream &) {
   const Case c = load_case(options.case_file, options.overrides);
+  check_seepage_start(c);
   const ParticleLayout layout = make_particle_layout(c);
   print_setup(out, c, layout);
+  if (c.isph.initial_state == InitialState::seepage)
+    out << "initial    the FE seepage state (solved by `isph run`; the layout shown is the case's fluid regions)\n";
   if (options.output_directory.empty()) return exit_code::ok;
 
   const std::filesystem::path dir(options.output_directory);

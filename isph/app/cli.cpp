@@ -4,6 +4,7 @@
 
 #include "coupling/case/case.hpp"
 #include "isph/app/check_command.hpp"
+#include "isph/app/compare_command.hpp"
 #include "isph/app/exit_codes.hpp"
 #include "isph/app/run_command.hpp"
 #include "isph/app/schemes_command.hpp"
@@ -57,6 +58,23 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
       ->type_name("OUT")
       ->required();
 
+  CompareOptions compare;
+  std::string compare_run;
+  CLI::App *compare_command = app.add_subcommand(
+      "compare", "run the particle solver and the FE reference on a case and compare them (OUT/report.md)");
+  add_case_options(*compare_command, compare.case_file, compare.overrides);
+  compare_command->add_option("-o,--output", compare.output_directory, "write OUT/report.md, OUT/compare.csv, plots, both runs")
+      ->required()
+      ->type_name("OUT");
+  compare_command->add_option("--run", compare_run, "reuse this `isph run` output directory instead of running")->type_name("DIR");
+  compare_command->add_option("--study", compare.study, "one variant per value, all in one report")->type_name("KEY=V1,V2,...");
+  compare_command->add_option("--tolerance", compare.tolerance, "verdict tolerance as a fraction of H1")
+      ->default_val(0.05)
+      ->check(CLI::Range(1e-6, 1.0));
+  compare_command->add_option("--threads", compare.threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  compare_command->add_option("--progress", compare.progress_seconds, "seconds between progress lines (0: none)")
+      ->default_val(10.0);
+
   bool schemes_markdown = false;
   CLI::App *schemes_command =
       app.add_subcommand("schemes", "list the registered schemes of the step with their citations, defaults and case keys");
@@ -77,9 +95,16 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
       return run_run(run, out, err);
     }
     if (*schemes_command) return list_schemes(schemes_markdown, out);
+    if (*compare_command) {
+      if (!compare_run.empty()) compare.run_directory = compare_run;
+      return run_compare(compare, out, err);
+    }
     if (*seepage_command) return run_seepage(seepage, out, err);
   } catch (const CaseError &e) {
     err << e.what() << "\n";
+    return exit_code::bad_input;
+  } catch (const std::invalid_argument &e) {
+    err << "isph: " << e.what() << "\n";
     return exit_code::bad_input;
   } catch (const std::exception &e) {
     err << "isph: error: " << e.what() << "\n";

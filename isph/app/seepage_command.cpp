@@ -128,6 +128,19 @@ nlohmann::json summary_json(const Case &c, const reference::Seepage &seepage) {
 
 }  // namespace
 
+void write_seepage_results(const Case &c, const reference::Seepage &seepage, const std::filesystem::path &dir) {
+  std::filesystem::create_directories(dir);
+  write_atomically(dir / "seepage.vtu", [&](const std::filesystem::path &temporary) {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    seepage.write_vtu(file);
+    file.close();
+    if (!file) throw std::runtime_error("cannot write " + temporary.string());
+  });
+  write_text_atomically(dir / "probes.csv", probes_csv(c, seepage));
+  write_text_atomically(dir / "phreatic_line.csv", phreatic_csv(seepage));
+  write_text_atomically(dir / "summary.json", summary_json(c, seepage).dump(2) + "\n");
+}
+
 int run_seepage(const SeepageOptions &options, std::ostream &out, std::ostream &err) {
   const Case c = load_case(options.case_file, options.overrides);
   reference::Seepage seepage(c, &out);
@@ -151,15 +164,7 @@ int run_seepage(const SeepageOptions &options, std::ostream &out, std::ostream &
       << " level solves, " << g(s.wall_time) << " s\n";
 
   const std::filesystem::path dir(options.output_directory);
-  write_atomically(dir / "seepage.vtu", [&](const std::filesystem::path &temporary) {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    seepage.write_vtu(file);
-    file.close();
-    if (!file) throw std::runtime_error("cannot write " + temporary.string());
-  });
-  write_text_atomically(dir / "probes.csv", probes_csv(c, seepage));
-  write_text_atomically(dir / "phreatic_line.csv", phreatic_csv(seepage));
-  write_text_atomically(dir / "summary.json", summary_json(c, seepage).dump(2) + "\n");
+  write_seepage_results(c, seepage, dir);
   out << "wrote      " << (dir / "summary.json").string() << " (+ seepage.vtu, probes.csv, phreatic_line.csv)\n";
   return exit_code::ok;
 }

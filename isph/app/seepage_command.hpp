@@ -1,9 +1,16 @@
 #pragma once
+#include <filesystem>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "coupling/case/case.hpp"
+
 namespace isph {
+
+namespace reference {
+class Seepage;
+}
 
 struct SeepageOptions {
   std::string case_file;
@@ -17,4 +24,9 @@ struct SeepageOptions {
 /// diagnosis when the solve does not converge (nothing is written then).
 int run_seepage(const SeepageOptions &options, std::ostream &out, std::ostream &err);
 
+}  // namespace isph
+
+namespace isph {
+/// Writes the results of a solved reference into `directory` (the files of `isph seepage`).
+void write_seepage_results(const Case &c, const reference::Seepage &seepage, const std::filesystem::path &directory);
 }  // namespace isph

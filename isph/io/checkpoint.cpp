@@ -9,7 +9,7 @@
 namespace isph {
 
 namespace {
-const char *const format = "isph-checkpoint-2";  ///< 2: the whole particle field table
+const char *const format = "isph-checkpoint-3";  ///< 2: the whole particle field table; 3: open-boundary counts
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c) {
@@ -30,6 +30,10 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
     f.set_attribute("fluid_particle_steps", c.fluid_particle_steps);
     f.set_attribute("particle_steps", c.particle_steps);
     f.set_attribute("initial_fluid_volume", c.initial_fluid_volume);
+    f.set_attribute("fluid_entered", c.fluid_entered);
+    f.set_attribute("fluid_left", c.fluid_left);
+    f.set_attribute("next_id", static_cast<std::int64_t>(c.next_id));
+    f.set_attribute("steady_time", c.steady_time);
 
     write_particle_fields(f, c.particles, false, 2);
 
@@ -79,6 +83,10 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   c.fluid_particle_steps = f.attribute_double("fluid_particle_steps");
   c.particle_steps = f.attribute_double("particle_steps");
   c.initial_fluid_volume = f.attribute_double("initial_fluid_volume");
+  c.fluid_entered = f.attribute_int("fluid_entered");
+  c.fluid_left = f.attribute_int("fluid_left");
+  c.next_id = static_cast<std::uint64_t>(f.attribute_int("next_id"));
+  c.steady_time = f.attribute_double("steady_time");
 
   read_particle_fields(f, c.particles, true);
   std::size_t cols = 0;

@@ -18,6 +18,8 @@ struct RunCheckpoint {
   double time = 0.0;
   long step = 0;
   LinearSolverState linear_solver;
+  std::int64_t fluid_entered = 0, fluid_left = 0;  ///< through the open boundaries since the start
+  std::uint64_t next_id = 0;                       ///< the id the next spawned particle takes
   // run driver
   double next_output = 0.0, next_probe = 0.0, next_checkpoint = 0.0;
   std::vector<SnapshotRecord> snapshots;
@@ -25,6 +27,7 @@ struct RunCheckpoint {
   long ppe_iterations_total = 0, ppe_iterations_max = 0, statistics_steps = 0;
   double max_divergence_error = 0.0, wall_seconds = 0.0, fluid_particle_steps = 0.0, particle_steps = 0.0;
   double initial_fluid_volume = 0.0;
+  double steady_time = -1.0;  ///< when the steady-state detector fired (−1: not yet)
 };
 
 void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c);

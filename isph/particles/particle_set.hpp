@@ -39,10 +39,11 @@ inline double spacing_of_volume(double V) {
   return dim == 2 ? std::sqrt(V) : std::cbrt(V);
 }
 
-/// Applies `order` (new index k takes old index order[k]) to a per-particle array.
+/// Applies `order` (new index k takes old index order[k]) to a per-particle array; indices not in
+/// `order` are dropped.
 template <typename T>
 void permute(std::vector<T> &values, const std::vector<std::uint32_t> &order) {
-  std::vector<T> sorted(values.size());
+  std::vector<T> sorted(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = values[order[k]];
   values.swap(sorted);
 }
@@ -82,9 +83,18 @@ struct ParticleSet {
     });
   }
 
-  /// Re-sorts every field: new index k takes old index order[k].
+  /// Re-sorts every field: new index k takes old index order[k]; particles not in `order` are removed.
   void permute(const std::vector<std::uint32_t> &order) {
     for_each_field([&order](const FieldInfo &, auto &field) { isph::permute(field, order); });
+  }
+
+  /// Appends a copy of particle i (every field) and returns the new index.
+  std::size_t append_copy(std::size_t i) {
+    for_each_field([i](const FieldInfo &, auto &field) {
+      const auto value = field[i];
+      field.push_back(value);
+    });
+    return size() - 1;
   }
 
   std::size_t count(ParticleKind k) const {

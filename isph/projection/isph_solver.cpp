@@ -1,5 +1,6 @@
 #include "isph/projection/isph_solver.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "isph/diagnostics/divergence_error.hpp"
@@ -44,10 +45,12 @@ template <int dim>
 IsphSolver<dim>::IsphSolver(const Case &c, ParticleSet<dim> particles)
     : context_(c),
       schemes_(c.isph.schemes, context_),
+      open_boundaries_(c),
       gradient_correction_(gradient_correction_of(schemes_)),
       pressure_equation_(context_, laplacian_of(schemes_, context_)),
       linear_solver_(make_linear_solver(linear_solver_settings(c.isph.ppe))),
       particles_(std::move(particles)) {
+  for (const std::uint64_t id : particles_.id) next_id_ = std::max(next_id_, id + 1);
   neighbours_.update(context_, particles_, false);
   evaluate_porous_state(context_, neighbours_.skeleton(), particles_.velocity, particles_, state_.porous);
   neighbours_.force_rebuild();  // the first step builds its lists as a restart does
@@ -95,11 +98,26 @@ StepReport IsphSolver<dim>::advance() {
     report.max_divergence_error = max_divergence_error(v, s.divergence);
     report.max_speed = move_particles(context_, s.prediction, s.dt, particles_);  // 9. positions
   }
+  exchange_through_open_boundaries(report);  // 10. inlet and outlet
   for (const SurfaceState state : s.surface.state) report.surface_particles += state != SurfaceState::interior;
   time_ += s.dt;
   ++step_;
   check_particles(context_, particles_, step_, time_);  // 11. the state check
   return report;
+}
+
+/// The inlet converts and spawns, the outlet removes (formulation §14); a changed set is re-sorted by
+/// cell key at once, so the order and the lists at the end of every step are those of a fresh start
+/// from this state (which a restart is).
+template <int dim>
+void IsphSolver<dim>::exchange_through_open_boundaries(StepReport &report) {
+  if (!open_boundaries_.active()) return;
+  Stopwatch watch(report.t_neighbours);
+  if (!open_boundaries_.exchange(context_, particles_, open_counts_, next_id_)) return;
+  neighbours_.force_rebuild();
+  neighbours_.update(context_, particles_, true);
+  linear_solver_->invalidate();
+  report.neighbours_rebuilt = true;
 }
 
 template <int dim>
@@ -141,13 +159,15 @@ void IsphSolver<dim>::solve_pressure(StepReport &report) {
 
 template <int dim>
 typename IsphSolver<dim>::Checkpoint IsphSolver<dim>::checkpoint() const {
-  return {time_, step_, linear_solver_->state()};
+  return {time_, step_, linear_solver_->state(), open_counts_, next_id_};
 }
 
 template <int dim>
 void IsphSolver<dim>::restore(const Checkpoint &c) {
   time_ = c.time;
   step_ = c.step;
+  open_counts_ = c.open_boundaries;
+  next_id_ = std::max(next_id_, c.next_id);
   neighbours_.force_rebuild();
   linear_solver_->restore(c.linear_solver);
 }

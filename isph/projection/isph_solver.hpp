@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "coupling/case/case.hpp"
+#include "isph/boundaries/open_boundaries.hpp"
 #include "isph/diagnostics/probes.hpp"
 #include "isph/ppe/linear_solver.hpp"
 #include "isph/ppe/pressure_equation.hpp"
@@ -41,9 +42,15 @@ class IsphSolver {
     double time;
     long step;
     LinearSolverState linear_solver;
+    OpenBoundaryCounts open_boundaries;
+    std::uint64_t next_id;  ///< the global id the next spawned particle takes
   };
   Checkpoint checkpoint() const;
   void restore(const Checkpoint &checkpoint);
+
+  /// Particles through the inlet and the outlet since the start (formulation §14).
+  const OpenBoundaryCounts &open_boundary_counts() const { return open_counts_; }
+  bool has_open_boundaries() const { return open_boundaries_.active(); }
 
   /// Probes at the current positions (build one per set of readings).
   ProbeSampler<dim> probes() const { return ProbeSampler<dim>(context_, particles_); }
@@ -59,8 +66,11 @@ class IsphSolver {
   void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts);
   void solve_pressure(StepReport &report);
 
+  void exchange_through_open_boundaries(StepReport &report);
+
   StepContext<dim> context_;
   SchemeSet<dim> schemes_;
+  OpenBoundaries<dim> open_boundaries_;
   GradientCorrection<dim> gradient_correction_;
   NeighbourSearch<dim> neighbours_;
   PressureEquation<dim> pressure_equation_;
@@ -69,6 +79,8 @@ class IsphSolver {
   StepState<dim> state_;
   double time_ = 0.0;
   long step_ = 0;
+  OpenBoundaryCounts open_counts_;
+  std::uint64_t next_id_ = 0;
 };
 
 }  // namespace isph

@@ -4,6 +4,9 @@
 // the checkpoint (RunCheckpoint), so a restarted run continues them.
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "coupling/case/case.hpp"
 #include "isph/io/checkpoint.hpp"
@@ -27,10 +30,17 @@ class RunOutputs {
                      double wall_seconds);
 
  private:
+  void write_open_boundary_summary(const IsphSolver<2> &solver, nlohmann::json &summary) const;
+
   const Case &case_;
   std::filesystem::path directory_;
   RunCheckpoint &state_;
 };
+
+/// The columns of probes.csv: time, the point probes (pressure head [m]), the gauge stations
+/// (free-surface elevation [m]) and, with open boundaries, Q_in, Q_out [m²/s] (means over the probe
+/// interval), V_in, V_out [m²] (since the start) and fluid_volume Σ φ_i V_i [m²].
+std::vector<std::string> probe_columns(const Case &c);
 
 /// OpenMP threads of the run.
 int thread_count();

@@ -14,7 +14,9 @@
 #include "isph/io/particle_snapshot.hpp"
 #include "isph/projection/isph_solver.hpp"
 #include "isph/run/run_outputs.hpp"
+#include "isph/run/steady_state.hpp"
 #include "isph/setup/initial_particles.hpp"
+#include "isph/setup/seepage_start.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -60,7 +62,7 @@ bool due(double t, double &next, double interval) {
 class Run {
  public:
   Run(const Case &c, const RunOptions &options, std::ostream &out, std::ostream &err)
-      : case_(c), options_(options), out_(out), err_(err), outputs_(c, options.output, state_) {}
+      : case_(c), options_(options), out_(out), err_(err), outputs_(c, options.output, state_), layout_(c) {}
 
   RunOutcome execute() {
     fs::create_directories(options_.output / "snapshots");
@@ -82,19 +84,28 @@ class Run {
       }
       account(solver, report);
       wall_seconds_now_ = seconds_since(start_time);
+      const std::size_t records = state_.probe_rows.size();
       write_due_outputs(solver);
+      if (state_.probe_rows.size() > records && detect_steady_state(solver)) return finish(solver, "steady");
       if (options_.progress_seconds > 0 && seconds_since(last_progress) >= options_.progress_seconds) {
         print_progress(solver, report, (solver.step() - first_step) / seconds_since(start_time));
         last_progress = Clock::now();
       }
     }
     wall_seconds_now_ = seconds_since(start_time);
-    return finish(solver);
+    return finish(solver, "completed");
   }
 
  private:
   /// From the case's layout, or from the checkpoint to restart from (which must be this case's).
   ParticleSet<2> initial_particles() {
+    if (!options_.restart && case_.isph.initial_state == InitialState::seepage) {
+      const auto t0 = Clock::now();
+      SeepageStart start = make_seepage_start(case_, nullptr);
+      out_ << "initial state: the FE seepage state (H1 = " << start.upstream_level << " m, "
+           << start.particles.count(ParticleKind::fluid) << " fluid particles, " << seconds_since(t0) << " s)\n";
+      return std::move(start.particles);
+    }
     if (!options_.restart) return make_initial_particles(case_, make_particle_layout(case_));
     state_ = read_checkpoint(*options_.restart);
     if (state_.case_name != case_.name)
@@ -105,7 +116,8 @@ class Run {
 
   void start(IsphSolver<2> &solver) {
     if (options_.restart) {
-      solver.restore({state_.time, state_.step, state_.linear_solver});
+      solver.restore({state_.time, state_.step, state_.linear_solver, {state_.fluid_entered, state_.fluid_left},
+                      state_.next_id});
     } else {
       // After the solver's first evaluation of φ: Σ φ_i V_i = N V_0 from here on (formulation §5.4).
       state_.initial_fluid_volume = fluid_volume(solver.particles());
@@ -127,6 +139,18 @@ class Run {
     }
     if (due(solver.time(), state_.next_checkpoint, case_.isph.checkpoint_interval))
       outputs_.write_checkpoint(solver, wall_seconds());
+  }
+
+  /// Records the first steady probe record of a run with an inflow; true if the run should stop.
+  bool detect_steady_state(const IsphSolver<2> &solver) {
+    if (!case_.boundaries.inflow || state_.steady_time >= 0.0) return false;
+    const SteadyStateSettings &settings = case_.isph.steady_state;
+    if (!is_steady(state_.probe_rows, layout_, settings, case_.boundaries.inflow->unit_discharge)) return false;
+    state_.steady_time = solver.time();
+    out_ << "steady at t = " << solver.time() << " s: every probe's " << settings.window
+         << " s running mean within " << settings.tolerance << " m of the previous window, Q_out within "
+         << 100 * settings.discharge_tolerance << " % of q" << (settings.stop ? "; stopping" : "") << std::endl;
+    return settings.stop;
   }
 
   RunOutcome interrupt(const IsphSolver<2> &solver) {
@@ -152,12 +176,12 @@ class Run {
     return RunOutcome::failed;
   }
 
-  RunOutcome finish(const IsphSolver<2> &solver) {
+  RunOutcome finish(const IsphSolver<2> &solver, const std::string &status) {
     if (state_.snapshots.empty() || state_.snapshots.back().time < solver.time()) outputs_.write_snapshot(solver);
     outputs_.write_growing_files();
     outputs_.write_checkpoint(solver, wall_seconds());
-    outputs_.write_summary(solver, "completed", "", wall_seconds());
-    out_ << "done: t = " << solver.time() << " s in " << solver.step() << " steps, " << format_duration(wall_seconds())
+    outputs_.write_summary(solver, status, "", wall_seconds());
+    out_ << "done" << (status == "steady" ? " (steady)" : "") << ": t = " << solver.time() << " s in " << solver.step() << " steps, " << format_duration(wall_seconds())
          << " wall time; results in " << options_.output.string() << "\n";
     return RunOutcome::completed;
   }
@@ -195,6 +219,7 @@ class Run {
   std::ostream &err_;
   RunCheckpoint state_;  ///< everything of the run driver a checkpoint holds
   RunOutputs outputs_;
+  ProbeLayout layout_;
   double wall_seconds_now_ = 0.0;
 };
 

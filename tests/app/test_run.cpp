@@ -1,6 +1,8 @@
 // `isph run` end to end: outputs, restart bit-identity, and clean failure (exit 3).
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <type_traits>
 
 #include <gmock/gmock.h>
@@ -120,14 +122,96 @@ TEST(IsphRun, FluidVolumeAtTheStartIsTheConservedOne) {
   fs::remove_all(out);
 }
 
-// Until the open boundaries exist, a case that needs them is refused rather than run with the
-// inflow buffer as a moving wall (before issue 9 it ran).
-TEST(IsphRun, OpenBoundariesAreRefusedWithTheKey) {
-  const CliResult r = run_isph({"run", std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam/case.yaml", "-o",
-                                fresh_directory("run_open").string(), "--set", "isph.end_time=0.002"});
-  EXPECT_EQ(r.code, exit_code::bad_input);
-  EXPECT_THAT(r.err, testing::MatchesRegex(".*case.yaml:[0-9]+:[0-9]+: boundaries.inflow: open boundaries are not "
-                                           "implemented in the particle solver yet.*\n"));
+// A short flume with an inlet and an outlet 0.3 m apart: water enters every 0.05 s and leaves
+// from t ≈ 0.1 s, so a restart meets conversions, spawns and removals on both sides of it.
+fs::path open_channel_case(const std::string &extra = "") {
+  const fs::path dir = fresh_directory("open_channel_case");
+  fs::create_directories(dir);
+  const fs::path file = dir / "case.yaml";
+  std::ofstream(file) << "name: open_channel\n"
+                         "domain: {min: [-0.2, -0.3], max: [0.6, 0.5]}\n"
+                         "regions: {water: {kind: fluid, polygon: [[0, 0], [0.3, 0], [0.3, 0.1], [0, 0.1]]}}\n"
+                         "walls: {floor: {polyline: [[-0.2, 0], [0.4, 0]]}, left: {polyline: [[0, 0.4], [0, 0.1]]}}\n"
+                         "boundaries: {inflow: {segment: [[0, 0.1], [0, 0]], unit_discharge: 0.02}, outflow: {x: 0.3}}\n"
+                         "probes: {points: {P: [0.15, 0]}}\n"
+                         "isph: {particle_spacing: 0.02, end_time: 1}\n"
+                      << extra;
+  return file;
+}
+
+TEST(IsphRun, OpenBoundaryRestartIsBitIdenticalToAnUninterruptedRun) {
+  expect_restart_bit_identical(open_channel_case().string(), 0.15, 0.3, "restart_open");
+  // and the run did exchange particles on both sides of the restart
+  const fs::path out = fresh_directory("open_counts");
+  std::vector<std::string> a = run_args(out, 0.3);
+  a[1] = open_channel_case().string();
+  ASSERT_EQ(run_isph(a).code, exit_code::ok);
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_GT(s["open_boundaries"]["particles_entered"].get<int>(), 10);
+  EXPECT_GT(s["open_boundaries"]["particles_left"].get<int>(), 10);
+  // in − out − change in the domain: round-off of Σ φ V over ~100 particles
+  EXPECT_LT(std::abs(s["open_boundaries"]["volume_balance"].get<double>()), 1e-13);
+  std::ifstream csv(out / "probes.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "time,P,Q_in,Q_out,V_in,V_out,fluid_volume");
+  fs::remove_all(out);
+}
+
+/// The rockfill case with one line replaced, written to a file so errors point at its line.
+fs::path edited_rockfill(const std::string &name, const std::string &from, const std::string &to) {
+  std::ifstream in(std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam/case.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  s.replace(at, from.size(), to);
+  const fs::path dir = fresh_directory(name);
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.yaml") << s;
+  return dir / "case.yaml";
+}
+
+TEST(IsphRun, BadOpenBoundariesExitTwoWithFileLineColumn) {
+  auto check = [&](const fs::path &file, const std::vector<std::string> &sets, const std::string &pattern) {
+    std::vector<std::string> a{"check", file.string()};
+    for (const std::string &s : sets) a.insert(a.end(), {"--set", s});
+    const CliResult r = run_isph(a);
+    EXPECT_EQ(r.code, exit_code::bad_input) << r.out;
+    EXPECT_THAT(r.err, testing::MatchesRegex(pattern)) << r.err;
+  };
+  // the inlet the wrong way round: its fluid side faces the left wall's solid side
+  check(edited_rockfill("bad_inlet", "segment: [[0.0, 0.16], [0.0, 0.0]]", "segment: [[0.0, 0.0], [0.0, 0.16]]"), {},
+        ".*case.yaml:[0-9]+:[0-9]+: boundaries.inflow.segment: the inlet's fluid side .* faces the solid side of wall "
+        "'left'.*\n");
+  // the outflow plane outside the domain
+  check(edited_rockfill("bad_outflow", "x: 5.845", "x: 7.0"), {},
+        ".*case.yaml:[0-9]+:[0-9]+: boundaries.outflow.x: expected an abscissa inside the domain.*\n");
+  // a discharge that needs U_in = 0.2 / (8 · 0.02) = 1.25 m/s
+  check(edited_rockfill("bad_q", "unit_discharge: 0.02546", "unit_discharge: 0.2"), {},
+        ".*case.yaml:[0-9]+:[0-9]+: boundaries.inflow.unit_discharge: q = 0.2 .* needs U_in = 1.25 m/s, above the "
+        "stable limit.*\n");
+  // a seepage start on a case the reference cannot solve (the dam break has no porous body)
+  const fs::path seepage_start = fresh_directory("bad_start");
+  fs::create_directories(seepage_start);
+  {
+    std::ifstream in(dam_break);
+    std::ofstream(seepage_start / "case.yaml") << in.rdbuf() << "\n";
+  }
+  {
+    std::ifstream in(seepage_start / "case.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    const std::size_t at = s.find("isph:\n");
+    ASSERT_NE(at, std::string::npos);
+    s.insert(at + 6, "  initial_state: seepage\n");
+    std::ofstream(seepage_start / "case.yaml") << s;
+  }
+  check(seepage_start / "case.yaml", {},
+        ".*case.yaml:[0-9]+:[0-9]+: isph.initial_state: seepage starts from the continuum reference, which refuses "
+        "this case .*\n");
 }
 
 TEST(IsphRun, ParticleLeavingTheDomainStopsWithDiagnosisAndKeepsTheCheckpoint) {

@@ -43,6 +43,7 @@ boundaries:
   inflow:
     segment: [[0.0, 0.16], [0.0, 0.0]]
     unit_discharge: 0.01
+    max_velocity: 0.4
     layers: 4
   outflow:
     x: 2.8
@@ -68,6 +69,8 @@ isph:
   probe_interval: 0.01
   volume_variation: true
   viscous_form: plain
+  initial_state: regions
+  steady_state: {window: 2.0, tolerance: 2.0e-3, discharge_tolerance: 0.02, stop: false}
   schemes: {HS: true, HL: true, ECS: true, GC: true, DS: false, density_relaxation: 0.02}
   hl_normalisation: lattice
   gc_min_eigenvalue: 0.25

@@ -402,8 +402,9 @@ TEST(SeepageCase, WhatTheReferenceCannotSolveIsACaseError) {
               testing::HasSubstr("boundaries.reservoir_level: the continuum reference needs boundaries.reservoir_level"));
   EXPECT_THAT(message("{reservoir_level: 0.1, tailwater_level: 0.2}"),
               testing::HasSubstr("boundaries.reservoir_level: the reservoir level 0.1 m lies below the tailwater level"));
-  // The dam (0.5 m high, 1 m long, gravel) cannot pass 1 m²/s without overtopping.
-  EXPECT_THAT(message("{inflow: {segment: [[-0.5, 0.1], [-0.5, 0.0]], unit_discharge: 1.0}}"),
+  // The dam (0.5 m high, 1 m long, gravel) cannot pass 1 m²/s without overtopping (the particle
+  // solver's inlet limit raised so that the reference's own check is the one that speaks).
+  EXPECT_THAT(message("{inflow: {segment: [[-0.5, 0.1], [-0.5, 0.0]], unit_discharge: 1.0, max_velocity: 20}}"),
               testing::HasSubstr("boundaries.inflow.unit_discharge: the porous body cannot pass q = 1 m²/s below its "
                                  "crest"));
 }

@@ -1,6 +1,5 @@
 // The state check after every step (isph/diagnostics/state_check.hpp): a particle that leaves the
-// domain stops the run with a diagnosis naming it. Buffer particles are checked like fluid ones;
-// before issue 9 they were silently clamped into the edge cells of the neighbour grid.
+// domain stops the run with a diagnosis naming it.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,27 +8,31 @@
 namespace isph {
 namespace {
 
-// An inflow buffer (formulation §14.2) moving at U_in = q/L = 1 m/s towards the end of a short
-// domain: the open boundaries are not implemented yet, so its particles move on as a wall would and
-// reach x = 0.1 m after about 0.1 s (no fluid: Δt = Δt_max = 2e-3 s, the Jacobi solver takes the
-// empty PPE).
-const std::string buffer_case =
-    "name: buffer\n"
+// An inflow buffer (formulation §14.2) at U_in = q/(5 d_0) = 0.4 m/s into a short domain with no
+// outflow: the water that enters runs along the floor and leaves the domain at x = 0.1 m, and the
+// state check stops the run naming the particle (buffer particles never leave: they turn into fluid
+// at the inlet; before issue 9 they were clamped into the edge cells of the neighbour grid, and until
+// issue 10 the buffer moved on as a wall and left the domain itself).
+const std::string inflow_case =
+    "name: inflow\n"
     "domain: {min: [-0.2, -0.2], max: [0.1, 0.4]}\n"
     "walls: {floor: {polyline: [[-0.2, 0], [0.1, 0]]}}\n"
-    "boundaries: {inflow: {segment: [[0, 0.1], [0, 0]], unit_discharge: 0.1}}\n"
-    "isph: {particle_spacing: 0.02, end_time: 1, ppe: {preconditioner: jacobi}}\n";
+    "boundaries: {inflow: {segment: [[0, 0.1], [0, 0]], unit_discharge: 0.04}}\n"
+    "isph: {particle_spacing: 0.02, end_time: 1}\n";
 
-TEST(StateCheck, ABufferParticleLeavingTheDomainStopsTheRun) {
-  testing_support::SolverRun run(buffer_case);
+TEST(StateCheck, FluidLeavingADomainWithoutOutflowStopsTheRun) {
+  testing_support::SolverRun run(inflow_case);
   ASSERT_GT(run.particles().count(ParticleKind::buffer), 0u);
   try {
-    run.run_to(0.5);
-    FAIL() << "the buffer left the domain unnoticed";
+    run.run_to(1.0);
+    FAIL() << "the fluid left the domain unnoticed";
   } catch (const StepFailure &f) {
-    EXPECT_THAT(f.what(), testing::StartsWith("buffer particle left the domain at (0.1"));
+    EXPECT_THAT(f.what(), testing::StartsWith("left the domain at ("));
     EXPECT_NE(f.particle, StepFailure::no_particle);
-    EXPECT_NEAR(f.time, 0.11, 0.02);  // the first column starts at x = −d_0/2
+    // after the first column crossed the inlet ((d_0/2)/U_in = 0.025 s); the water slumps under
+    // gravity as it enters, so it reaches x = 0.1 m sooner than at U_in alone (0.275 s): measured 0.15 s
+    EXPECT_GT(f.time, 0.025);
+    EXPECT_LT(f.time, 0.275);
   }
 }
 

@@ -1,0 +1,88 @@
+#include "isph/setup/seepage_start.hpp"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "coupling/discretisation/particle_layout.hpp"
+#include "isph/setup/initial_particles.hpp"
+#include "reference/seepage.hpp"
+
+namespace isph {
+
+namespace {
+
+const char *const key = "isph.initial_state";
+
+std::unique_ptr<reference::Seepage> reference_for(const Case &c, std::ostream *progress) {
+  try {
+    return std::make_unique<reference::Seepage>(c, progress);
+  } catch (const CaseError &e) {
+    c.fail(key, "seepage starts from the continuum reference, which refuses this case (" + e.key_path() + ": " +
+                    e.message() + ")");
+  }
+}
+
+/// x of the porous body's upstream face at height y: the leftmost crossing of the horizontal line
+/// with a porous polygon's edges (+∞ where no porous zone reaches that height).
+double upstream_face_at(const Case &c, double y) {
+  double face = std::numeric_limits<double>::infinity();
+  for (const Region &r : c.regions) {
+    if (r.kind != RegionKind::porous) continue;
+    const std::vector<Vec2> &v = r.polygon.vertices();
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const Vec2 &a = v[k], &b = v[(k + 1) % v.size()];
+      if ((a.y() > y) == (b.y() > y)) continue;
+      face = std::min(face, a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
+    }
+  }
+  return face;
+}
+
+bool in_porous_zone(const Case &c, const Vec2 &p) {
+  for (const Region &r : c.regions)
+    if (r.kind == RegionKind::porous && r.polygon.covers(p)) return true;
+  return false;
+}
+
+}  // namespace
+
+void check_seepage_start(const Case &c) {
+  if (c.isph.initial_state == InitialState::seepage) reference_for(c, nullptr);
+}
+
+SeepageStart make_seepage_start(const Case &c, std::ostream *progress) {
+  std::unique_ptr<reference::Seepage> fe = reference_for(c, progress);
+  try {
+    fe->run();
+  } catch (const reference::NonConvergence &e) {
+    c.fail(key, std::string("the continuum reference did not converge, so there is no seepage state to start from: ") +
+                    e.what());
+  }
+  const double H1 = fe->summary().upstream_level;
+  auto pressure_head = [&](const Vec2 &p) { return fe->pressure_head_at({p}).front(); };
+  const ParticleLayout layout = make_particle_layout(c, [&](const Vec2 &p) {
+    if (in_porous_zone(c, p)) return pressure_head(p) >= 0.0;  // NaN (outside the FE body) is false
+    const double face = upstream_face_at(c, p.y());  // +∞ above and below the body: no reservoir there
+    return p.y() < H1 && std::isfinite(face) && p.x() < face;
+  });
+  SeepageStart start{make_initial_particles(c, layout), H1};
+  ParticleSet<2> &particles = start.particles;
+  std::vector<Vec2> porous;
+  std::vector<std::size_t> porous_index;
+  const double rho_g = c.fluid.density * c.gravity.norm();
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (particles.kind[i] != ParticleKind::fluid) continue;
+    if (layout.material[i] >= 0) {
+      porous.push_back(particles.position[i]);
+      porous_index.push_back(i);
+    } else {
+      particles.pressure[i] = rho_g * (H1 - particles.position[i].y());
+    }
+  }
+  const std::vector<double> psi = fe->pressure_head_at(porous);
+  for (std::size_t k = 0; k < porous.size(); ++k) particles.pressure[porous_index[k]] = rho_g * std::max(0.0, psi[k]);
+  return start;
+}
+
+}  // namespace isph

@@ -1,0 +1,46 @@
+// The shipped rockfill dam (benchmarks.md §1) end to end at the coarse CI spacing: `isph compare`
+// runs the FE reference and the particle solver from the FE state to steady state and compares them
+// (docs/validation.md §6). Acceptance of issue 10: P1–P4 within 5 % of H1 of the FE heads (the
+// tolerance of benchmarks.md §7), the inflow within 1 % of q over the steady window, the outflow
+// balancing it within 2 %, the fluid-volume bookkeeping closed to round-off.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "isph/app/exit_codes.hpp"
+#include "tests/app/cli_driver.hpp"
+
+namespace isph {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_support::fresh_directory;
+using testing_support::read_json;
+using testing_support::run_isph;
+
+TEST(RockfillDam, CoarseRunFromTheSeepageStateAgreesWithTheReference) {
+  const fs::path out = fresh_directory("rockfill_compare");
+  // d_0 = 0.04 m; a 5 s steady window with 3 mm tolerance: the coarse run's heads scatter by ±1–4 cm
+  // between records, and 5 s windows of them settle to a few mm (measured: steady at t = 24 s).
+  const auto r = run_isph({"compare", std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam/case.yaml", "-o", out.string(),
+                           "--set", "isph.particle_spacing=0.04", "--set", "isph.initial_state=seepage", "--set",
+                           "isph.steady_state.window=5", "--set", "isph.steady_state.tolerance=0.003", "--set",
+                           "isph.end_time=60", "--set", "isph.output_interval=1", "--progress", "0"});
+  ASSERT_EQ(r.code, exit_code::ok) << r.err;
+  const nlohmann::json c = read_json(out / "comparison.json");
+  ASSERT_TRUE(c["steady"].get<bool>()) << c.dump(2);
+  EXPECT_LE(c["max_probe_difference_relative_to_H1"].get<double>(), 0.05) << c.dump(2);
+  const double q = c["q"].get<double>();
+  EXPECT_NEAR(c["isph_discharge_in"].get<double>() / q, 1.0, 0.01);
+  EXPECT_NEAR(c["isph_discharge_out"].get<double>() / c["isph_discharge_in"].get<double>(), 1.0, 0.02);
+  const nlohmann::json s = read_json(out / "isph" / "summary.json");
+  EXPECT_EQ(s["status"], "steady");
+  // in − out − change in the domain: the round-off of Σ φ V over ~2 000 particles of O(1e-3) m²
+  EXPECT_LT(std::abs(s["open_boundaries"]["volume_balance"].get<double>()), 1e-11);
+  for (const char *f : {"report.md", "compare.csv", "base_profile.png", "phreatic_line.png", "probes_time_series.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace isph
