@@ -44,3 +44,39 @@ TEST(RockfillDam, CoarseRunFromTheSeepageStateAgreesWithTheReference) {
 
 }  // namespace
 }  // namespace isph
+
+namespace isph {
+namespace {
+
+// The other two shipped rockfill cases run (every shipped case is a regression test): 3 s from the
+// FE state at d_0 = 0.04 m. The water keeps entering and leaving, the bookkeeping closes, and the
+// heads at the transducers stay within 10 % of H1 of the FE state they started from (a start that
+// blew up or drained would leave that band within a second; measured within 4 %).
+void expect_short_run_holds_the_seepage_state(const std::string &name, const std::vector<std::string> &extra) {
+  const fs::path out = fresh_directory("short_" + name);
+  std::vector<std::string> a{"compare", std::string(ISPH_SOURCE_DIR) + "/cases/" + name + "/case.yaml", "-o", out.string(),
+                             "--set", "isph.particle_spacing=0.04", "--set", "isph.initial_state=seepage", "--set",
+                             "isph.end_time=3", "--set", "isph.output_interval=0.5", "--set",
+                             "isph.steady_state.window=1", "--progress", "0", "--tolerance", "0.1"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  const auto r = run_isph(a);
+  ASSERT_EQ(r.code, exit_code::ok) << r.err;
+  const nlohmann::json s = read_json(out / "isph" / "summary.json");
+  EXPECT_GT(s["open_boundaries"]["particles_entered"].get<int>(), 0);
+  EXPECT_GT(s["open_boundaries"]["particles_left"].get<int>(), 0);
+  EXPECT_LT(std::abs(s["open_boundaries"]["volume_balance"].get<double>()), 1e-11);
+  const nlohmann::json c = read_json(out / "comparison.json");
+  EXPECT_LE(c["max_probe_difference_relative_to_H1"].get<double>(), 0.1) << c.dump(2);
+  fs::remove_all(out);
+}
+
+TEST(RockfillDamDrain, ShortRunFromTheSeepageStateHoldsIt) {
+  expect_short_run_holds_the_seepage_state("rockfill_dam_drain", {});
+}
+
+TEST(RockfillProtectionLayer, ShortRunFromTheSeepageStateHoldsIt) {
+  expect_short_run_holds_the_seepage_state("rockfill_protection_layer", {});
+}
+
+}  // namespace
+}  // namespace isph
