@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "coupling/discretisation/particle_layout.hpp"
 #include "isph/diagnostics/probes.hpp"
 #include "isph/io/atomic_file.hpp"
 #include "isph/io/particle_snapshot.hpp"
@@ -85,18 +86,6 @@ const Region *porous_zone_at(const Case &c, const Vec2 &p) {
   for (const Region &r : c.regions)
     if (r.kind == RegionKind::porous && r.polygon.covers(p)) return &r;
   return nullptr;
-}
-
-bool in_solid(const Case &c, const Vec2 &p) {
-  if (!c.domain.contains(p, 0.0)) return true;
-  for (const Region &r : c.regions)
-    if (r.kind == RegionKind::wall && r.polygon.covers(p)) return true;
-  for (const Wall &w : c.walls) {
-    const Polyline::Closest k = w.polyline.closest(p);
-    const double side = w.fluid_on_left ? k.side : -k.side;
-    if (!k.beyond_end && side < 0 && k.distance < c.layers_for_support() * c.isph.particle_spacing) return true;
-  }
-  return false;
 }
 
 }  // namespace
@@ -192,6 +181,8 @@ SeepageComparison compare_with_reference(const Case &c, const fs::path &run_dir,
   }
 
   // Interfaces: three samples along every edge of every porous zone that faces water or another zone.
+  const SolidMap solids(c);
+  auto in_solid = [&](const Vec2 &p) { return !c.domain.contains(p, 0.0) || solids.find(p).has_value(); };
   for (const Region &zone : c.regions) {
     if (zone.kind != RegionKind::porous) continue;
     const std::vector<Vec2> &v = zone.polygon.vertices();  // counter-clockwise: outward is the right normal
@@ -199,7 +190,7 @@ SeepageComparison compare_with_reference(const Case &c, const fs::path &run_dir,
       const Vec2 a = v[e], b = v[(e + 1) % v.size()], t = (b - a).normalized(), n(t.y(), -t.x());
       for (const double f : {0.25, 0.5, 0.75}) {
         const Vec2 m = a + f * (b - a), in = m - delta * n, outside = m + delta * n;
-        if (in_solid(c, outside) || in_solid(c, in)) continue;
+        if (in_solid(outside) || in_solid(in)) continue;
         const Region *other = porous_zone_at(c, outside);
         const std::vector<double> fe_pair = fe.pressure_head_at({in, outside});
         if (!(fe_pair[0] > 0)) continue;  // dry here: no interface flow to compare

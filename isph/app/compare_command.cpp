@@ -149,9 +149,6 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
   for (std::size_t k = 0; k < variants.size(); ++k) report << variant_section(variants[k], results[k]);
   write_text_atomically(dir / "report.md", report.str());
   out << "report: " << (dir / "report.md").string() << "\n";
-  bool all_agree = true;
-  for (const SeepageComparison &r : results) all_agree &= r.verdict.rfind("AGREE", 0) == 0;
-  (void)all_agree;
   return exit_code::ok;
 }
 

@@ -45,6 +45,24 @@ bool in_porous_zone(const Case &c, const Vec2 &p) {
   return false;
 }
 
+/// Wall, dummy and buffer pressures from the nearest fluid particle within the kernel support plus
+/// the hydrostatic offset, so that the probes read the FE state at t = 0 as well (the first step
+/// extrapolates them properly; only the record at t = 0 would otherwise read walls at p = 0).
+void set_boundary_pressures(const Case &c, ParticleSet<2> &p) {
+  const double support = 2.0 * c.smoothing_length(), rho_g = c.fluid.density * c.gravity.norm();
+  std::vector<std::size_t> fluid;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == ParticleKind::fluid) fluid.push_back(i);
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (!is_boundary(p.kind[b])) continue;
+    double best = support;
+    for (const std::size_t f : fluid) {
+      const double d = (p.position[f] - p.position[b]).norm();
+      if (d < best) best = d, p.pressure[b] = p.pressure[f] + rho_g * (p.position[f].y() - p.position[b].y());
+    }
+  }
+}
+
 }  // namespace
 
 void check_seepage_start(const Case &c) {
@@ -82,6 +100,7 @@ SeepageStart make_seepage_start(const Case &c, std::ostream *progress) {
   }
   const std::vector<double> psi = fe->pressure_head_at(porous);
   for (std::size_t k = 0; k < porous.size(); ++k) particles.pressure[porous_index[k]] = rho_g * std::max(0.0, psi[k]);
+  set_boundary_pressures(c, particles);
   return start;
 }
 
