@@ -200,6 +200,9 @@ struct Case {
   int layers_for_support() const;
   /// Cell size of the particle solver's neighbour grid: the Verlet search radius 2h + skin.
   double neighbour_cell_size() const;
+  /// x of the porous body's upstream face at height y: the leftmost crossing of the horizontal
+  /// line with an edge of a porous region (+∞ where no porous region reaches that height).
+  double porous_upstream_face(double y) const;
   /// Particles per buffer column: the inlet length in whole spacings (at least one).
   long inlet_particles() const;
   /// U_in = q / (inlet_particles · d_0): the converted particles carry V_0 each, so the fluid volume

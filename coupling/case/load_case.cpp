@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "coupling/case/case.hpp"
@@ -18,6 +19,20 @@ double Case::min_porosity() const {
   for (const Region &r : regions)
     if (r.kind == RegionKind::porous) m = std::min(m, materials[r.material].porosity);
   return m;
+}
+
+double Case::porous_upstream_face(double y) const {
+  double face = std::numeric_limits<double>::infinity();
+  for (const Region &r : regions) {
+    if (r.kind != RegionKind::porous) continue;
+    const std::vector<Vec2> &v = r.polygon.vertices();
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const Vec2 &a = v[k], &b = v[(k + 1) % v.size()];
+      if ((a.y() > y) == (b.y() > y)) continue;
+      face = std::min(face, a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
+    }
+  }
+  return face;
 }
 
 long Case::inlet_particles() const {

@@ -177,7 +177,11 @@ SeepageComparison compare_with_reference(const Case &c, const fs::path &run_dir,
   for (std::size_t k = 0; k < profile_points.size(); ++k) {
     out.base_profile.push_back({profile_points[k].x(), mean_of(isph_profile[k]), std_of(isph_profile[k]), fe_profile[k]});
     out.isph_phreatic.emplace_back(profile_points[k].x(), mean_of(isph_surface[k]));
-    out.fe_phreatic.emplace_back(profile_points[k].x(), fe.free_surface_elevation(profile_points[k].x()));
+    // over the submerged upstream slope the water surface is the reservoir's, not the body's top
+    const double x = profile_points[k].x();
+    const double fe_surface = x < c.porous_upstream_face(H1) ? std::max(H1, fe.free_surface_elevation(x))
+                                                              : fe.free_surface_elevation(x);
+    out.fe_phreatic.emplace_back(x, fe_surface);
   }
 
   // Interfaces: three samples along every edge of every porous zone that faces water or another zone.

@@ -23,22 +23,6 @@ std::unique_ptr<reference::Seepage> reference_for(const Case &c, std::ostream *p
   }
 }
 
-/// x of the porous body's upstream face at height y: the leftmost crossing of the horizontal line
-/// with a porous polygon's edges (+∞ where no porous zone reaches that height).
-double upstream_face_at(const Case &c, double y) {
-  double face = std::numeric_limits<double>::infinity();
-  for (const Region &r : c.regions) {
-    if (r.kind != RegionKind::porous) continue;
-    const std::vector<Vec2> &v = r.polygon.vertices();
-    for (std::size_t k = 0; k < v.size(); ++k) {
-      const Vec2 &a = v[k], &b = v[(k + 1) % v.size()];
-      if ((a.y() > y) == (b.y() > y)) continue;
-      face = std::min(face, a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
-    }
-  }
-  return face;
-}
-
 bool in_porous_zone(const Case &c, const Vec2 &p) {
   for (const Region &r : c.regions)
     if (r.kind == RegionKind::porous && r.polygon.covers(p)) return true;
@@ -81,7 +65,7 @@ SeepageStart make_seepage_start(const Case &c, std::ostream *progress) {
   auto pressure_head = [&](const Vec2 &p) { return fe->pressure_head_at({p}).front(); };
   const ParticleLayout layout = make_particle_layout(c, [&](const Vec2 &p) {
     if (in_porous_zone(c, p)) return pressure_head(p) >= 0.0;  // NaN (outside the FE body) is false
-    const double face = upstream_face_at(c, p.y());  // +∞ above and below the body: no reservoir there
+    const double face = c.porous_upstream_face(p.y());  // +∞ above and below the body: no reservoir there
     return p.y() < H1 && std::isfinite(face) && p.x() < face;
   });
   SeepageStart start{make_initial_particles(c, layout), H1};
