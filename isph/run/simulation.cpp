@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -50,6 +51,22 @@ class SignalGuard {
   void (*previous_term_)(int);
 };
 
+/// Sets the OpenMP team size: --threads, else OMP_NUM_THREADS, else all cores. Set explicitly (and
+/// again after a seepage start), because a library called earlier in the process may have lowered
+/// it: after the FE solve, omp_get_max_threads() returned 1 on 2 cores.
+void use_threads(const RunOptions &options) {
+#ifdef _OPENMP
+  int threads = options.threads;
+  if (threads <= 0) {
+    const char *env = std::getenv("OMP_NUM_THREADS");
+    threads = env && std::atoi(env) > 0 ? std::atoi(env) : omp_get_num_procs();
+  }
+  omp_set_num_threads(threads);
+#else
+  (void)options;
+#endif
+}
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 /// Whether an event scheduled at `next` is due at time t; moves `next` past t by whole intervals.
@@ -66,7 +83,9 @@ class Run {
 
   RunOutcome execute() {
     fs::create_directories(options_.output / "snapshots");
-    IsphSolver<2> solver(case_, initial_particles());
+    ParticleSet<2> particles = initial_particles();
+    use_threads(options_);  // the FE solve of a seepage start may have changed the team size
+    IsphSolver<2> solver(case_, std::move(particles));
     start(solver);
     SignalGuard signals;
     const auto start_time = Clock::now();
@@ -226,9 +245,7 @@ class Run {
 }  // namespace
 
 RunOutcome run_simulation(const Case &c, const RunOptions &options, std::ostream &out, std::ostream &err) {
-#ifdef _OPENMP
-  if (options.threads > 0) omp_set_num_threads(options.threads);
-#endif
+  use_threads(options);
   return Run(c, options, out, err).execute();
 }
 
