@@ -308,7 +308,7 @@ class CaseReader {
     const Field steady = s.section("steady_state");
     const Field window = steady.get("window");
     i.steady_state.window = window.positive();
-    if (i.steady_state.window < 10.0 * i.probe_interval)
+    if (root_.section("boundaries").has("inflow") && i.steady_state.window < 10.0 * i.probe_interval)
       window.fail("a steady-state window of " + window.found() + " s holds fewer than 10 probe records (isph.probe_interval = " +
                   std::to_string(i.probe_interval) + " s); lengthen it");
     i.steady_state.tolerance = steady.get("tolerance").positive();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -37,7 +38,13 @@ RunRecords read_run(const fs::path &dir) {
   for (std::istringstream header(line); std::getline(header, cell, ',');) r.columns.push_back(cell);
   while (std::getline(csv, line)) {
     std::vector<double> row;
-    for (std::istringstream in(line); std::getline(in, cell, ',');) row.push_back(cell == "nan" ? NAN : std::stod(cell));
+    for (std::istringstream in(line); std::getline(in, cell, ',');) {
+      char *end = nullptr;
+      const double v = cell == "nan" ? NAN : std::strtod(cell.c_str(), &end);
+      if (cell != "nan" && (end == cell.c_str() || *end != '\0'))
+        throw std::runtime_error((dir / "probes.csv").string() + ": not a number: '" + cell + "'");
+      row.push_back(v);
+    }
     if (row.size() == r.columns.size()) r.rows.push_back(std::move(row));
   }
   return r;
@@ -220,17 +227,24 @@ SeepageComparison compare_with_reference(const Case &c, const fs::path &run_dir,
     }
   }
 
-  // The verdict on the transducers (benchmarks.md §7: interior heads within 5 % of H1).
+  // The verdict on the transducers (benchmarks.md §7: interior heads within 5 % of H1); a probe
+  // without a reading on either side (dry, outside the body) fails it.
   double worst = 0;
-  std::string worst_name;
-  for (const ProbeComparison &p : out.probes)
-    if (!(std::abs(p.relative) <= worst)) worst = std::abs(p.relative), worst_name = p.name;
+  std::string worst_name, unread;
+  for (const ProbeComparison &p : out.probes) {
+    if (!std::isfinite(p.relative)) {
+      unread += (unread.empty() ? "" : ", ") + p.name;
+      continue;
+    }
+    if (std::abs(p.relative) > worst) worst = std::abs(p.relative), worst_name = p.name;
+  }
   std::ostringstream verdict;
   verdict.precision(3);
-  const bool agree = std::isfinite(worst) && worst <= tolerance && out.steady;
+  const bool agree = unread.empty() && worst <= tolerance && out.steady;
   verdict << (agree ? "AGREE" : "DISAGREE") << ": ISPH and FE pressure heads at " << out.probes.size()
           << " transducers within " << 100 * worst << " % of the FE upstream level H1 = " << H1 << " m (worst "
-          << worst_name << "; tolerance " << 100 * tolerance << " %)" << (out.steady ? "" : "; the run did not reach steady state");
+          << worst_name << "; tolerance " << 100 * tolerance << " %)" << (out.steady ? "" : "; the run did not reach steady state")
+          << (unread.empty() ? "" : "; no reading at " + unread);
   out.verdict = verdict.str();
   return out;
 }
@@ -282,8 +296,8 @@ void write_comparison(const SeepageComparison &c, const fs::path &dir) {
   j["isph_discharge_out"] = jnum(c.isph_discharge_out);
   j["l2_head_relative_to_H1"] = jnum(c.l2_head);
   double worst = 0;
-  for (const ProbeComparison &p : c.probes) worst = std::max(worst, std::abs(p.relative));
-  j["max_probe_difference_relative_to_H1"] = worst;
+  for (const ProbeComparison &p : c.probes) worst = std::isfinite(p.relative) ? std::max(worst, std::abs(p.relative)) : NAN;
+  j["max_probe_difference_relative_to_H1"] = jnum(worst);
   write_text_atomically(dir / "comparison.json", j.dump(2) + "\n");
 }
 

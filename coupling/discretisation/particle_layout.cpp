@@ -208,6 +208,16 @@ class LayoutBuilder {
                                                    " columns deep) leaves the domain at " + format_point(p));
         add(p, ParticleKind::buffer, -1, std::sqrt(dt * d0), col, n);
       }
+    // A respawned buffer particle starts one buffer depth upstream of the one it replaces, half a
+    // spacing beyond the last column laid out here: that row must be free too.
+    for (long k = 0; k < m; ++k) {
+      const Vec2 p = in.start + (k + 0.5) * dt * t - columns * d0 * n;
+      if (auto hit = solid_.find(p)) reaches_into_wall("boundaries.inflow.segment", "the inflow buffer", p, *hit);
+      if (!c_.domain.contains(p, 0.0))
+        c_.fail("boundaries.inflow.segment", "the inflow buffer (the segment's right side, " + std::to_string(columns) +
+                                                 " columns deep, where respawned particles start) leaves the domain at " +
+                                                 format_point(p));
+    }
     // The water must enter fluid space: half a spacing downstream of the inlet is not a solid.
     for (long k = 0; k < m; ++k) {
       const Vec2 p = in.start + (k + 0.5) * dt * t + 0.5 * d0 * n;

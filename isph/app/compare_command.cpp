@@ -36,12 +36,21 @@ std::vector<Variant> variants_of(const CompareOptions &o) {
   std::vector<Variant> v;
   std::istringstream values(o.study.substr(eq + 1));
   for (std::string value; std::getline(values, value, ',');) {
+    if (value.empty() || value.find_first_of("/\\") != std::string::npos || value == "." || value == "..")
+      throw std::invalid_argument("--study value '" + value + "' cannot name a variant folder (empty, '.', '..' or a path separator)");
     std::vector<std::string> overrides = o.overrides;
     overrides.push_back(key + "=" + value);
     const std::string label = key.substr(key.rfind('.') + 1) + "=" + value;
     v.push_back({label, overrides, out / label});
   }
   return v;
+}
+
+/// The argument quoted for the POSIX shell: in single quotes, each ' written as '\''.
+std::string shell_quoted(const std::string &s) {
+  std::string q = "'";
+  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
 }
 
 std::string pct(double v) {
@@ -127,9 +136,10 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
   // Plots of every variant together, then the report that embeds them.
   const fs::path dir(options.output_directory);
   std::ostringstream command;
-  command << "/usr/bin/python3 '" << ISPH_SOURCE_DIR << "/scripts/plot_compare.py' '" << dir.string() << "'";
-  for (const Variant &v : variants) command << " '" << v.label << "::" << v.directory.string() << "'";
-  command << " > '" << (dir / "plots.log").string() << "' 2>&1";
+  command << "/usr/bin/python3 " << shell_quoted(std::string(ISPH_SOURCE_DIR) + "/scripts/plot_compare.py") << " "
+          << shell_quoted(dir.string());
+  for (const Variant &v : variants) command << " " << shell_quoted(v.label + "::" + v.directory.string());
+  command << " > " << shell_quoted((dir / "plots.log").string()) << " 2>&1";
   const bool plotted = std::system(command.str().c_str()) == 0;
   if (!plotted) err << "isph compare: the plots failed (see " << (dir / "plots.log").string() << "); the tables are written\n";
 

@@ -1,6 +1,7 @@
 #include "isph/projection/isph_solver.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 
 #include "isph/diagnostics/divergence_error.hpp"
@@ -111,9 +112,11 @@ StepReport IsphSolver<dim>::advance() {
 /// from this state (which a restart is).
 template <int dim>
 void IsphSolver<dim>::exchange_through_open_boundaries(StepReport &report) {
+  exchanged_ = false;
   if (!open_boundaries_.active()) return;
   Stopwatch watch(report.t_neighbours);
   if (!open_boundaries_.exchange(context_, particles_, open_counts_, next_id_)) return;
+  exchanged_ = true;
   neighbours_.force_rebuild();
   neighbours_.update(context_, particles_, true);
   linear_solver_->invalidate();
@@ -174,6 +177,7 @@ void IsphSolver<dim>::restore(const Checkpoint &c) {
 
 template <int dim>
 double IsphSolver<dim>::fluid_volume_by_density() const {
+  if (exchanged_) return std::numeric_limits<double>::quiet_NaN();
   return isph::fluid_volume_by_density(particles_, state_.sums, context_.lattice);
 }
 

@@ -57,7 +57,8 @@ class IsphSolver {
   double pressure_head_at(const Vec<dim> &point) const { return probes().pressure_head(point); }
   double surface_elevation_at(double x) const { return probes().surface_elevation(x); }
   /// The fluid volume the summation density measures at the predicted state of the last step
-  /// (diagnostics/volumes.hpp).
+  /// (diagnostics/volumes.hpp); NaN after a step that exchanged particles through the open
+  /// boundaries (its sums belong to the set before the exchange).
   double fluid_volume_by_density() const;
 
  private:
@@ -81,6 +82,7 @@ class IsphSolver {
   long step_ = 0;
   OpenBoundaryCounts open_counts_;
   std::uint64_t next_id_ = 0;
+  bool exchanged_ = false;  ///< the last step changed the particle set
 };
 
 }  // namespace isph

@@ -118,7 +118,7 @@ void RunOutputs::write_open_boundary_summary(const IsphSolver<2> &solver, nlohma
   const double from = state_.steady_time - settings.window, to = state_.probe_rows.back().front();
   st["time"] = state_.steady_time;
   st["averaged_over"] = {from, to};
-  for (std::size_t k = 1; k < layout.names.size(); ++k) {
+  for (std::size_t k = 1; k <= layout.values; ++k) {
     const ColumnStatistics c = column_statistics(state_.probe_rows, k, from, to);
     st["probes"][layout.names[k]] = {{"mean", number_or_null(c.mean)}, {"std", number_or_null(c.std)}};
   }

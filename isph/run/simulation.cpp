@@ -103,9 +103,7 @@ class Run {
       }
       account(solver, report);
       wall_seconds_now_ = seconds_since(start_time);
-      const std::size_t records = state_.probe_rows.size();
-      write_due_outputs(solver);
-      if (state_.probe_rows.size() > records && detect_steady_state(solver)) return finish(solver, "steady");
+      if (write_due_outputs(solver)) return finish(solver, "steady");
       if (options_.progress_seconds > 0 && seconds_since(last_progress) >= options_.progress_seconds) {
         print_progress(solver, report, (solver.step() - first_step) / seconds_since(start_time));
         last_progress = Clock::now();
@@ -127,6 +125,10 @@ class Run {
     }
     if (!options_.restart) return make_initial_particles(case_, make_particle_layout(case_));
     state_ = read_checkpoint(*options_.restart);
+    if (!state_.probe_rows.empty() && state_.probe_rows.front().size() != probe_columns(case_).size())
+      case_.fail("probes", "the checkpoint " + options_.restart->string() + " has " +
+                               std::to_string(state_.probe_rows.front().size()) + " probe columns, this case " +
+                               std::to_string(probe_columns(case_).size()) + "; restart with the probes it was run with");
     if (state_.case_name != case_.name)
       case_.fail("name", "the checkpoint " + options_.restart->string() + " belongs to case '" + state_.case_name +
                              "', not to '" + case_.name + "'");
@@ -150,14 +152,21 @@ class Run {
     print_header(solver);
   }
 
-  void write_due_outputs(const IsphSolver<2> &solver) {
-    if (due(solver.time(), state_.next_probe, case_.isph.probe_interval)) outputs_.record_probes(solver);
+  /// Returns true when the run is steady and should stop. The detector runs on a new probe record
+  /// before a checkpoint is written, so a checkpoint holds its verdict on every record it holds.
+  bool write_due_outputs(const IsphSolver<2> &solver) {
+    bool stop = false;
+    if (due(solver.time(), state_.next_probe, case_.isph.probe_interval)) {
+      outputs_.record_probes(solver);
+      stop = detect_steady_state(solver);
+    }
     if (due(solver.time(), state_.next_output, case_.isph.output_interval)) {
       outputs_.write_snapshot(solver);
       outputs_.write_growing_files();
     }
     if (due(solver.time(), state_.next_checkpoint, case_.isph.checkpoint_interval))
       outputs_.write_checkpoint(solver, wall_seconds());
+    return stop;
   }
 
   /// Records the first steady probe record of a run with an inflow; true if the run should stop.

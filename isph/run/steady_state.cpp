@@ -44,6 +44,7 @@ const std::vector<double> &row_near(const std::vector<std::vector<double>> &rows
 }  // namespace
 
 double mean_discharge(const std::vector<std::vector<double>> &rows, std::size_t volume_column, double from, double to) {
+  if (rows.empty()) return NAN;
   const std::vector<double> &a = row_near(rows, from), &b = row_near(rows, to);
   return b.front() > a.front() ? (b[volume_column] - a[volume_column]) / (b.front() - a.front()) : NAN;
 }

@@ -173,6 +173,39 @@ fs::path edited_rockfill(const std::string &name, const std::string &from, const
   return dir / "case.yaml";
 }
 
+// A restart whose case has other probes than the checkpoint's records is refused (the discharge
+// columns are read by position).
+TEST(IsphRun, RestartWithOtherProbesIsRefused) {
+  const fs::path first = fresh_directory("probes_first");
+  std::vector<std::string> a = run_args(first, 0.05);
+  a[1] = open_channel_case().string();
+  ASSERT_EQ(run_isph(a).code, exit_code::ok);
+  std::vector<std::string> b = run_args(fresh_directory("probes_second"), 0.1,
+                                        {"--restart", (first / "checkpoint.h5").string(), "--set", "probes.points.Q=[0.2, 0]"});
+  b[1] = open_channel_case().string();
+  const CliResult r = run_isph(b);
+  EXPECT_EQ(r.code, exit_code::bad_input);
+  EXPECT_THAT(r.err, testing::MatchesRegex(".*: probes: the checkpoint .* has 7 probe columns, this case 8; restart with "
+                                           "the probes it was run with\n"));
+}
+
+// Respawned buffer particles start one buffer depth upstream: a domain that ends between the last
+// laid-out column (3 columns for 2h = 0.048 m: x = −0.05 m) and that row (−0.06 m) is refused at the
+// inlet, not found by the run.
+TEST(IsphRun, BufferWhoseRespawnRowLeavesTheDomainIsRefused) {
+  const fs::path dir = fresh_directory("short_buffer");
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.yaml") << "name: short_buffer\n"
+                                      "domain: {min: [-0.055, -0.3], max: [0.6, 0.5]}\n"
+                                      "walls: {floor: {polyline: [[-0.054, 0], [0.4, 0]]}}\n"
+                                      "boundaries:\n  inflow: {segment: [[0, 0.1], [0, 0]], unit_discharge: 0.02}\n"
+                                      "isph: {particle_spacing: 0.02, end_time: 1}\n";
+  const CliResult r = run_isph({"check", (dir / "case.yaml").string()});
+  EXPECT_EQ(r.code, exit_code::bad_input);
+  EXPECT_THAT(r.err, testing::MatchesRegex(".*case.yaml:5:[0-9]+: boundaries.inflow.segment: the inflow buffer .*"));
+  EXPECT_THAT(r.err, HasSubstr("where respawned particles start) leaves the domain at (-0.06, 0.09)\n"));
+}
+
 TEST(IsphRun, BadOpenBoundariesExitTwoWithFileLineColumn) {
   auto check = [&](const fs::path &file, const std::vector<std::string> &sets, const std::string &pattern) {
     std::vector<std::string> a{"check", file.string()};
