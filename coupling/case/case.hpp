@@ -55,6 +55,9 @@ struct Inflow {
   double unit_discharge;  ///< q [m²/s]
   int layers = 0;         ///< buffer columns (0 = auto: enough for 2h)
   double max_velocity;    ///< largest accepted inlet velocity U_in [m/s] (formulation §14.2)
+
+  /// Unit normal of the inlet into the fluid (the left of start → end).
+  Vec2 normal() const { return left_normal((end - start).normalized()); }
 };
 
 struct Outflow {
@@ -203,6 +206,10 @@ struct Case {
   /// x of the porous body's upstream face at height y: the leftmost crossing of the horizontal
   /// line with an edge of a porous region (+∞ where no porous region reaches that height).
   double porous_upstream_face(double y) const;
+  /// A layer count as given, or layers_for_support() for 0 (auto).
+  int layers_or_auto(int given) const { return given > 0 ? given : layers_for_support(); }
+  /// Buffer columns behind the inlet: boundaries.inflow.layers, or enough for 2h.
+  int inlet_columns() const;
   /// Particles per buffer column: the inlet length in whole spacings (at least one).
   long inlet_particles() const;
   /// U_in = q / (inlet_particles · d_0): the converted particles carry V_0 each, so the fluid volume

@@ -35,6 +35,8 @@ double Case::porous_upstream_face(double y) const {
   return face;
 }
 
+int Case::inlet_columns() const { return layers_or_auto(boundaries.inflow.value().layers); }
+
 long Case::inlet_particles() const {
   const Inflow &in = boundaries.inflow.value();
   return std::max(1L, std::lround((in.end - in.start).norm() / isph.particle_spacing));
@@ -537,7 +539,7 @@ class CaseReader {
       // A wall that continues the inlet must have its fluid on the inlet's fluid side: an inlet
       // given the wrong way round would push the water into the wall's solid side.
       const Inflow &in = *c.boundaries.inflow;
-      const Vec2 t = (in.end - in.start).normalized(), inlet_normal(-t.y(), t.x());
+      const Vec2 inlet_normal = in.normal();
       const double near = 0.5 * c.isph.particle_spacing;
       for (const Wall &w : c.walls) {
         const std::vector<Vec2> &v = w.polyline.vertices();
@@ -546,7 +548,7 @@ class CaseReader {
                                (v[k + 1] - in.start).norm() < near || (v[k + 1] - in.end).norm() < near;
           if (!touches) continue;
           const Vec2 d = (v[k + 1] - v[k]).normalized();
-          const Vec2 fluid_side = (w.fluid_on_left ? 1.0 : -1.0) * Vec2(-d.y(), d.x());
+          const Vec2 fluid_side = (w.fluid_on_left ? 1.0 : -1.0) * left_normal(d);
           if (fluid_side.dot(inlet_normal) < -0.5)
             b.section("inflow").get("segment").fail(
                 "the inlet's fluid side (the left of [start, end]) faces the solid side of wall '" + w.name +

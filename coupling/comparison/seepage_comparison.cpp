@@ -11,6 +11,7 @@
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/diagnostics/probes.hpp"
 #include "isph/io/atomic_file.hpp"
+#include "isph/io/hdf5_file.hpp"
 #include "isph/io/particle_snapshot.hpp"
 #include "isph/run/steady_state.hpp"
 
@@ -65,9 +66,8 @@ std::vector<ParticleSet<2>> snapshots_in(const fs::path &dir, double from, doubl
   std::sort(files.begin(), files.end());
   std::vector<ParticleSet<2>> sets;
   for (const fs::path &f : files) {
-    SnapshotMetadata meta;
-    ParticleSet<2> p = read_particle_snapshot(f, &meta);
-    if (meta.time >= from - 1e-9 && meta.time <= to + 1e-9) sets.push_back(std::move(p));
+    const double time = Hdf5File(f, Hdf5File::Mode::read).attribute_double("time");  // no particles read
+    if (time >= from - 1e-9 && time <= to + 1e-9) sets.push_back(read_particle_snapshot(f));
   }
   return sets;
 }

@@ -41,8 +41,6 @@ Box<2> grown(Box<2> b, double by) {
 
 Box<2> bounding_box(const std::vector<Vec2> &points) { return Polygon(points).bounding_box(); }
 
-int layers_of(const Case &c, int given) { return given > 0 ? given : c.layers_for_support(); }
-
 /// The cell (dx, dy) of a lattice of whole rows and columns in a box of the given extent whose cell
 /// area is closest to d²: the particles there will carry V_0/n = d² (formulation §5.5), so the
 /// cell area, not its shape, decides how much water the zone holds (rounding rows and columns
@@ -151,7 +149,7 @@ class LayoutBuilder {
     auto upstream_of_inlet = [&](const Vec2 &p) {
       if (!c_.boundaries.inflow) return false;
       const Inflow &in = *c_.boundaries.inflow;
-      return (p - in.start).dot(left_normal((in.end - in.start).normalized())) < 0.0;
+      return (p - in.start).dot(in.normal()) < 0.0;
     };
     auto free = [&](const Vec2 &p) { return !solid_.find(p) && !upstream_of_inlet(p) && water(p); };
     std::map<std::pair<long, long>, std::vector<Vec2>> porous_cells;  // the porous water by d_0 cell
@@ -194,30 +192,27 @@ class LayoutBuilder {
   void add_buffer(const Inflow &in) {
     const double d0 = c_.isph.particle_spacing;
     const Vec2 t = (in.end - in.start).normalized();
-    const Vec2 n = left_normal(t);  // into the fluid
+    const Vec2 n = in.normal();  // into the fluid
     const double length = (in.end - in.start).norm();
     const long m = c_.inlet_particles();
     const double dt = length / static_cast<double>(m);
-    const int columns = layers_of(c_, in.layers);
+    const int columns = c_.inlet_columns();
+    auto require_free = [&](const Vec2 &p, const std::string &where) {
+      if (auto hit = solid_.find(p)) reaches_into_wall("boundaries.inflow.segment", "the inflow buffer", p, *hit);
+      if (!c_.domain.contains(p, 0.0))
+        c_.fail("boundaries.inflow.segment", "the inflow buffer (the segment's right side, " + std::to_string(columns) +
+                                                 " columns deep" + where + ") leaves the domain at " + format_point(p));
+    };
     for (int col = 0; col < columns; ++col)
       for (long k = 0; k < m; ++k) {
         const Vec2 p = in.start + (k + 0.5) * dt * t - (col + 0.5) * d0 * n;
-        if (auto hit = solid_.find(p)) reaches_into_wall("boundaries.inflow.segment", "the inflow buffer", p, *hit);
-        if (!c_.domain.contains(p, 0.0))
-          c_.fail("boundaries.inflow.segment", "the inflow buffer (the segment's right side, " + std::to_string(columns) +
-                                                   " columns deep) leaves the domain at " + format_point(p));
+        require_free(p, "");
         add(p, ParticleKind::buffer, -1, std::sqrt(dt * d0), col, n);
       }
     // A respawned buffer particle starts one buffer depth upstream of the one it replaces, half a
     // spacing beyond the last column laid out here: that row must be free too.
-    for (long k = 0; k < m; ++k) {
-      const Vec2 p = in.start + (k + 0.5) * dt * t - columns * d0 * n;
-      if (auto hit = solid_.find(p)) reaches_into_wall("boundaries.inflow.segment", "the inflow buffer", p, *hit);
-      if (!c_.domain.contains(p, 0.0))
-        c_.fail("boundaries.inflow.segment", "the inflow buffer (the segment's right side, " + std::to_string(columns) +
-                                                 " columns deep, where respawned particles start) leaves the domain at " +
-                                                 format_point(p));
-    }
+    for (long k = 0; k < m; ++k)
+      require_free(in.start + (k + 0.5) * dt * t - columns * d0 * n, ", where respawned particles start");
     // The water must enter fluid space: half a spacing downstream of the inlet is not a solid.
     for (long k = 0; k < m; ++k) {
       const Vec2 p = in.start + (k + 0.5) * dt * t + 0.5 * d0 * n;
@@ -242,7 +237,7 @@ class LayoutBuilder {
     };
     for (std::size_t w = 0; w < c_.walls.size(); ++w) {
       const Wall &wall = c_.walls[w];
-      const int layers = layers_of(c_, wall.layers);
+      const int layers = c_.layers_or_auto(wall.layers);
       const double thickness = solid_.wall_thickness(w);
       for_lattice_points(grown(bounding_box(wall.polyline.vertices()), thickness), c_.isph.lattice_origin, d0,
                          [&](const Vec2 &p, long i, long j) {
@@ -254,7 +249,7 @@ class LayoutBuilder {
     for (std::size_t r = 0; r < c_.regions.size(); ++r) {
       const Region &region = c_.regions[r];
       if (region.kind != RegionKind::wall) continue;
-      const int layers = layers_of(c_, region.wall_layers);
+      const int layers = c_.layers_or_auto(region.wall_layers);
       for_lattice_points(region.polygon.bounding_box(), c_.isph.lattice_origin, d0, [&](const Vec2 &p, long i, long j) {
         const auto hit = solid_.find(p);
         if (hit && hit->region == static_cast<int>(r) && hit->depth <= layers * d0)
@@ -303,7 +298,7 @@ class LayoutBuilder {
 }  // namespace
 
 SolidMap::SolidMap(const Case &c) : case_(c) {
-  for (const Wall &w : c.walls) wall_thickness_.push_back(layers_of(c, w.layers) * c.isph.particle_spacing);
+  for (const Wall &w : c.walls) wall_thickness_.push_back(c.layers_or_auto(w.layers) * c.isph.particle_spacing);
   for (const Region &r : c.regions)
     region_boundaries_.push_back(r.kind == RegionKind::wall ? Polyline(r.polygon.vertices(), true) : Polyline());
 }

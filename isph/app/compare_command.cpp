@@ -102,10 +102,10 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
   if (options.run_directory && variants.size() > 1)
     throw std::invalid_argument("--run reuses one particle run; it cannot be combined with --study");
   std::vector<SeepageComparison> results;
-  bool solver_only = false;
+  std::string name, description;  // of the case, for the report
   for (const Variant &v : variants) {
     const Case c = load_case(options.case_file, v.overrides);
-    solver_only |= c.description.find("placeholder") != std::string::npos;
+    if (name.empty()) name = c.name, description = c.description;
     fs::create_directories(v.directory);
     out << "compare " << c.name << (v.label.empty() ? "" : " [" + v.label + "]") << ": the FE reference\n";
     reference::Seepage fe(c);
@@ -144,9 +144,8 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
   if (!plotted) err << "isph compare: the plots failed (see " << (dir / "plots.log").string() << "); the tables are written\n";
 
   std::ostringstream report;
-  const Case c = load_case(options.case_file, options.overrides);
-  report << "# " << c.name << ": ISPH against the FE seepage reference\n\n" << c.description << "\n\n";
-  if (solver_only)
+  report << "# " << name << ": ISPH against the FE seepage reference\n\n" << description << "\n\n";
+  if (description.find("placeholder") != std::string::npos)
     report << "> The geometry of this case is a documented placeholder (benchmarks.md §2.2): this is a solver-to-solver "
               "comparison only, not a comparison with the experiment.\n\n";
   report << "**" << (results.size() == 1 ? results.front().verdict : "study of " + options.study) << "**\n\n";

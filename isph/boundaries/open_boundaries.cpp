@@ -5,11 +5,7 @@ namespace isph {
 template <int dim>
 OpenBoundaries<dim>::OpenBoundaries(const Case &c) : floor_y_(c.domain.min.y()) {
   static_assert(dim == 2, "the case format describes 2-D inlets");
-  if (const auto &in = c.boundaries.inflow) {
-    const Vec2 t = (in->end - in->start).normalized();
-    const int columns = in->layers > 0 ? in->layers : c.layers_for_support();
-    inlet_ = Inlet{in->start, Vec2(-t.y(), t.x()), columns * c.isph.particle_spacing};
-  }
+  if (const auto &in = c.boundaries.inflow) inlet_ = Inlet{in->start, in->normal(), c.inlet_columns() * c.isph.particle_spacing};
   if (c.boundaries.outflow) outlet_x_ = c.boundaries.outflow->x;
 }
 
@@ -35,16 +31,17 @@ bool OpenBoundaries<dim>::exchange(const StepContext<dim> &context, ParticleSet<
     }
   }
   if (outlet_x_) {
-    std::vector<std::uint32_t> keep;
-    keep.reserve(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const bool gone = p.kind[i] == ParticleKind::fluid && (p.position[i].x() > *outlet_x_ || p.position[i].y() < floor_y_);
-      if (gone)
-        ++counts.left;
-      else
-        keep.push_back(static_cast<std::uint32_t>(i));
-    }
-    if (keep.size() != p.size()) {
+    auto gone = [&](std::size_t i) {
+      return p.kind[i] == ParticleKind::fluid && (p.position[i].x() > *outlet_x_ || p.position[i].y() < floor_y_);
+    };
+    std::size_t first = 0;  // most steps remove nothing: find the first before allocating
+    while (first < p.size() && !gone(first)) ++first;
+    if (first < p.size()) {
+      std::vector<std::uint32_t> keep(first);
+      for (std::size_t i = 0; i < first; ++i) keep[i] = static_cast<std::uint32_t>(i);
+      for (std::size_t i = first; i < p.size(); ++i)
+        if (!gone(i)) keep.push_back(static_cast<std::uint32_t>(i));
+      counts.left += static_cast<std::int64_t>(p.size() - keep.size());
       p.permute(keep);
       changed = true;
     }

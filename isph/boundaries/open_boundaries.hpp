@@ -39,7 +39,6 @@ class OpenBoundaries {
   explicit OpenBoundaries(const Case &c);
 
   bool active() const { return inlet_.has_value() || outlet_x_.has_value(); }
-  bool has_inlet() const { return inlet_.has_value(); }
 
   /// Converts, spawns and removes particles; returns whether the set changed. New particles take
   /// ids from `next_id` (advanced).

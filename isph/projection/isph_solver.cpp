@@ -114,13 +114,11 @@ template <int dim>
 void IsphSolver<dim>::exchange_through_open_boundaries(StepReport &report) {
   exchanged_ = false;
   if (!open_boundaries_.active()) return;
-  Stopwatch watch(report.t_neighbours);
-  if (!open_boundaries_.exchange(context_, particles_, open_counts_, next_id_)) return;
-  exchanged_ = true;
-  neighbours_.force_rebuild();
-  neighbours_.update(context_, particles_, true);
-  linear_solver_->invalidate();
-  report.neighbours_rebuilt = true;
+  {
+    Stopwatch watch(report.t_neighbours);
+    exchanged_ = open_boundaries_.exchange(context_, particles_, open_counts_, next_id_);
+  }
+  if (exchanged_) update_neighbours(true, report);  // re-sort, rebuild, new PPE rows
 }
 
 template <int dim>

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -19,17 +20,24 @@
 
 namespace isph {
 
+namespace {
+/// The fluid volumes through the inlet and the outlet since the start: each particle carries φV = V_0.
+std::pair<double, double> volumes_through_open_boundaries(const Case &c, const IsphSolver<2> &solver) {
+  const double V0 = c.reference_volume();
+  return {V0 * static_cast<double>(solver.open_boundary_counts().entered),
+          V0 * static_cast<double>(solver.open_boundary_counts().left)};
+}
+}  // namespace
+
 void RunOutputs::record_probes(const IsphSolver<2> &solver) {
   const ProbeSampler<2> probes = solver.probes();
   std::vector<double> row{solver.time()};
   for (const PointProbe &p : case_.probe_points) row.push_back(probes.pressure_head(p.position));
   for (const GaugeStation &s : case_.gauge_stations) row.push_back(probes.surface_elevation(s.x));
   if (solver.has_open_boundaries()) {
-    // Volumes through the open boundaries since the start (each particle carries φV = V_0), the
-    // discharges as their change over the probe interval, and the fluid volume Σ φ_i V_i.
-    const double V0 = case_.reference_volume();
-    const double in = V0 * static_cast<double>(solver.open_boundary_counts().entered);
-    const double out = V0 * static_cast<double>(solver.open_boundary_counts().left);
+    // Volumes through the open boundaries since the start, the discharges as their change over the
+    // probe interval, and the fluid volume Σ φ_i V_i.
+    const auto [in, out] = volumes_through_open_boundaries(case_, solver);
     const std::vector<double> *last = state_.probe_rows.empty() ? nullptr : &state_.probe_rows.back();
     const double dt = last ? solver.time() - last->front() : 0.0;
     const std::size_t k = row.size();  // index of Q_in in this row layout
@@ -93,9 +101,7 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 // The fluid-volume bookkeeping of the open boundaries, and the steady window with the time-averaged
 // probes (formulation §14.3).
 void RunOutputs::write_open_boundary_summary(const IsphSolver<2> &solver, nlohmann::json &j) const {
-  const double V0 = case_.reference_volume();
-  const double in = V0 * static_cast<double>(solver.open_boundary_counts().entered);
-  const double out = V0 * static_cast<double>(solver.open_boundary_counts().left);
+  const auto [in, out] = volumes_through_open_boundaries(case_, solver);
   const double now = fluid_volume(solver.particles());
   nlohmann::json &b = j["open_boundaries"];
   if (case_.boundaries.inflow) b["unit_discharge"] = case_.boundaries.inflow->unit_discharge;

@@ -17,17 +17,18 @@ ProbeLayout::ProbeLayout(const Case &c) : names(probe_columns(c)) {
 
 ColumnStatistics column_statistics(const std::vector<std::vector<double>> &rows, std::size_t column, double from,
                                    double to) {
+  // the records are in time order: the window is one contiguous range
+  const auto begin = std::lower_bound(rows.begin(), rows.end(), from,
+                                      [](const std::vector<double> &r, double t) { return r.front() < t; });
+  const auto end = std::upper_bound(begin, rows.end(), to, [](double t, const std::vector<double> &r) { return t < r.front(); });
   double sum = 0.0, sum2 = 0.0;
   std::size_t n = 0;
-  for (const auto &row : rows) {
-    if (row.front() < from || row.front() > to || !std::isfinite(row[column])) continue;
-    sum += row[column];
-    ++n;
-  }
+  for (auto r = begin; r != end; ++r)
+    if (std::isfinite((*r)[column])) sum += (*r)[column], ++n;
   if (n == 0) return {NAN, NAN, 0};
   const double mean = sum / static_cast<double>(n);
-  for (const auto &row : rows)
-    if (row.front() >= from && row.front() <= to && std::isfinite(row[column])) sum2 += (row[column] - mean) * (row[column] - mean);
+  for (auto r = begin; r != end; ++r)
+    if (std::isfinite((*r)[column])) sum2 += ((*r)[column] - mean) * ((*r)[column] - mean);
   return {mean, std::sqrt(sum2 / static_cast<double>(n)), n};
 }
 

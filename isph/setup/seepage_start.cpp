@@ -1,10 +1,12 @@
 #include "isph/setup/seepage_start.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
 
 #include "coupling/discretisation/particle_layout.hpp"
+#include "isph/neighbours/cell_index.hpp"
 #include "isph/setup/initial_particles.hpp"
 #include "reference/seepage.hpp"
 
@@ -29,21 +31,31 @@ bool in_porous_zone(const Case &c, const Vec2 &p) {
   return false;
 }
 
-/// Wall, dummy and buffer pressures from the nearest fluid particle within the kernel support plus
+/// Wall, dummy and buffer pressures from the nearest fluid particle within the kernel support (found
+/// through a cell index) plus
 /// the hydrostatic offset, so that the probes read the FE state at t = 0 as well (the first step
 /// extrapolates them properly; only the record at t = 0 would otherwise read walls at p = 0).
 void set_boundary_pressures(const Case &c, ParticleSet<2> &p) {
   const double support = 2.0 * c.smoothing_length(), rho_g = c.fluid.density * c.gravity.norm();
-  std::vector<std::size_t> fluid;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == ParticleKind::fluid) fluid.push_back(i);
+  const CellGrid<2> grid(c.domain, support, {c.periodic_x, c.periodic_y});
+  CellIndex<2> cells;
+  cells.build(grid, p.position);
   for (std::size_t b = 0; b < p.size(); ++b) {
     if (!is_boundary(p.kind[b])) continue;
     double best = support;
-    for (const std::size_t f : fluid) {
-      const double d = (p.position[f] - p.position[b]).norm();
-      if (d < best) best = d, p.pressure[b] = p.pressure[f] + rho_g * (p.position[f].y() - p.position[b].y());
-    }
+    std::size_t nearest = p.size();
+    std::array<long, 2> cell;
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) {
+        cell = {cells.cell(b)[0] + dx, cells.cell(b)[1] + dy};
+        cells.for_each_in_cell(grid, cell, [&](std::uint32_t f) {
+          if (p.kind[f] != ParticleKind::fluid) return;
+          const double d = (p.position[f] - p.position[b]).norm();
+          if (d < best || (d == best && f < nearest)) best = d, nearest = f;  // ties: the lowest index
+        });
+      }
+    if (nearest < p.size())
+      p.pressure[b] = p.pressure[nearest] + rho_g * (p.position[nearest].y() - p.position[b].y());
   }
 }
 
