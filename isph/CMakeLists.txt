@@ -26,7 +26,7 @@ add_library(isph_solver
   neighbours/cell_index.cpp neighbours/neighbour_list.cpp neighbours/neighbour_search.cpp
   kernel/lattice_sums.cpp kernel/lattice_table.cpp
   step/step_context.cpp
-  porous/porous_state.cpp
+  porous/porous_state.cpp porous/skeleton_field.cpp
   boundaries/wall_extrapolation.cpp boundaries/open_boundaries.cpp
   operators/kernel_sums.cpp operators/velocity_divergence.cpp
   free_surface/free_surface.cpp
@@ -39,9 +39,10 @@ target_include_directories(isph_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(isph_solver PUBLIC isph_case isph_ppe OpenMP::OpenMP_CXX)
 
 # A run's starting point: the complete case schema (with the schemes' keys) and the initial particles.
-add_library(isph_setup setup/case_schema.cpp setup/initial_particles.cpp setup/seepage_start.cpp)
+add_library(isph_setup setup/case_schema.cpp setup/initial_particles.cpp setup/seepage_start.cpp
+            setup/continuum_reference.cpp)
 target_include_directories(isph_setup PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(isph_setup PUBLIC isph_solver isph_particle_layout PRIVATE isph_reference)
+target_link_libraries(isph_setup PUBLIC isph_solver isph_particle_layout isph_reference)
 
 # The run driver: time loop, outputs, probes, checkpoints.
 add_library(isph_run run/simulation.cpp run/run_outputs.cpp run/steady_state.cpp)

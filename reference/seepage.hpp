@@ -3,6 +3,7 @@
 // seepage` command and the coupling layer use (solve a case, sample the head at transducers and
 // particle positions, write the results). The solver itself is SeepageProblem<dim>
 // (reference/seepage_problem.hpp); only reference/ compiles deal.II headers.
+#include <functional>
 #include <iosfwd>
 #include <limits>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "coupling/case/case.hpp"
+#include "coupling/materials/resistance.hpp"
 
 namespace isph::reference {
 
@@ -80,6 +82,10 @@ class Seepage {
   ~Seepage();
   Seepage(const Seepage &) = delete;
   Seepage &operator=(const Seepage &) = delete;
+
+  /// Head-loss coefficients (a, b) as a field of position instead of the zones' constants (the
+  /// particles' porosity: isph/setup/continuum_reference.hpp); before run(). a > 0 in the body.
+  void set_resistance_field(std::function<HeadLossCoefficients(const Vec2 &)> field);
 
   /// Meshes, solves, refines (`reference.adaptive_cycles`). Throws NonConvergence.
   void run();

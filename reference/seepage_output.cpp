@@ -32,8 +32,8 @@ class SeepagePostprocessor : public DataPostprocessor<dim> {
   void evaluate_scalar_field(const DataPostprocessorInputs::Scalar<dim> &in,
                              std::vector<Vector<double>> &out) const override {
     const auto cell = in.template get_cell<dim>();
-    const HeadLossCoefficients &m = problem_.coefficients(cell->material_id());
     for (std::size_t q = 0; q < in.solution_values.size(); ++q) {
+      const HeadLossCoefficients m = problem_.resistance_at(cell->material_id(), in.evaluation_points[q]);
       const double psi = in.solution_values[q] - in.evaluation_points[q][dim - 1];
       const Tensor<1, dim> &g = in.solution_gradients[q];
       const double kr = kr_.value(psi);
@@ -251,6 +251,10 @@ std::vector<Point<2>> to_points(const std::vector<Vec2> &points) {
 Seepage::Seepage(const Case &c, std::ostream *progress) : problem_(std::make_unique<SeepageProblem<2>>(c, progress)) {}
 Seepage::~Seepage() = default;
 void Seepage::run() { problem_->run(); }
+void Seepage::set_resistance_field(std::function<HeadLossCoefficients(const Vec2 &)> field) {
+  problem_->set_resistance_field(
+      [field = std::move(field)](const Point<2> &p) { return field(Vec2(p[0], p[1])); });
+}
 const SeepageSummary &Seepage::summary() const { return problem_->summary(); }
 std::vector<double> Seepage::head_at(const std::vector<Vec2> &points) const { return problem_->head_at(to_points(points)); }
 std::vector<double> Seepage::pressure_head_at(const std::vector<Vec2> &points) const {

@@ -113,6 +113,7 @@ void SeepageProblem<dim>::make_grid() {
 template <int dim>
 void SeepageProblem<dim>::setup_system() {
   dof_handler_.distribute_dofs(fe_);
+  for (auto &cache : field_cache_) cache.assign(dof_handler_.get_triangulation().n_active_cells(), {});
   const auto n = dof_handler_.n_dofs();
   support_points_.resize(n);  // the vector overload expects the size
   DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support_points_);
@@ -305,11 +306,11 @@ void SeepageProblem<dim>::assemble(const Vector<double> &head, const Linearisati
     fe_values.get_function_values(head, values);
     fe_values.get_function_gradients(head, gradients);
     if (manufactured_ && manufactured_->source) manufactured_->source->value_list(fe_values.get_quadrature_points(), source);
-    const HeadLossCoefficients &m = coefficients_[cell->material_id()];
-    const double a = m.a, b = forchheimer_ * m.b;
+    const std::vector<HeadLossCoefficients> &coefficients = cell_coefficients(cell, fe_values, cut);
     cell_matrix = 0.0;
     cell_residual = 0.0;
     for (unsigned q = 0; q < nq; ++q) {
+      const double a = coefficients[q].a, b = forchheimer_ * coefficients[q].b;
       const Tensor<1, dim> &g = gradients[q];
       const double psi = values[q] - fe_values.quadrature_point(q)[dim - 1];
       const double kr = kr_.value(psi);
@@ -345,6 +346,19 @@ void SeepageProblem<dim>::assemble(const Vector<double> &head, const Linearisati
   system_rhs_ *= -1.0;
   for (types::global_dof_index i = 0; i < dof_handler_.n_dofs(); ++i)
     if (update_constraints_.is_constrained(i)) system_rhs_(i) = 0.0;
+}
+
+template <int dim>
+const std::vector<HeadLossCoefficients> &SeepageProblem<dim>::cell_coefficients(
+    const typename DoFHandler<dim>::active_cell_iterator &cell, const FEValues<dim> &fe_values, bool fine) const {
+  // A resistance field is evaluated once per quadrature point of each rule (a kernel sum each);
+  // the mesh, and with it the cache, changes only in setup_system.
+  std::vector<HeadLossCoefficients> &values = field_cache_[fine ? 1 : 0][cell->active_cell_index()];
+  if (values.size() != fe_values.n_quadrature_points) {
+    values.resize(fe_values.n_quadrature_points);
+    for (unsigned q = 0; q < values.size(); ++q) values[q] = resistance_at(cell->material_id(), fe_values.quadrature_point(q));
+  }
+  return values;
 }
 
 template <int dim>

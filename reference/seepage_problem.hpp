@@ -22,6 +22,7 @@
 //   refine()        Kelly indicator + phreatic-line and exit-point markers, SolutionTransfer (§8.4,
 //                   seepage_refine.cpp);
 //   output()        VTU, samples at points, the phreatic line (seepage_output.cpp).
+#include <array>
 #include <functional>
 #include <iosfwd>
 #include <memory>
@@ -33,6 +34,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/grid/tria.h>
@@ -114,6 +116,20 @@ class SeepageProblem {
   void set_regularisation(const RelativeConductivity &kr, double forchheimer);
   /// Head-loss coefficients a, b of a material (index of the case's materials).
   const HeadLossCoefficients &coefficients(unsigned material) const { return coefficients_.at(material); }
+  /// Replaces the zones' constant (a, b) by a field of position, e.g. the particles' kernel-smoothed
+  /// porosity (seepage-reference §12.7); set before run(). Where the field has no resistance (a ≤ 0:
+  /// beyond the reach of the particles' skeleton) the zone's constants stay.
+  void set_resistance_field(std::function<HeadLossCoefficients(const dealii::Point<dim> &)> field) {
+    resistance_field_ = std::move(field);
+  }
+  /// (a, b) at a point of a cell of `material`: the field if one is set, else the zone's constants.
+  HeadLossCoefficients resistance_at(unsigned material, const dealii::Point<dim> &point) const {
+    if (resistance_field_) {
+      const HeadLossCoefficients m = resistance_field_(point);
+      if (m.a > 0.0) return m;
+    }
+    return coefficients_.at(material);
+  }
   /// Upstream level H1 for the next solve (discharge-driven cases search it themselves).
   void set_upstream_level(double level);
 
@@ -146,6 +162,9 @@ class SeepageProblem {
   /// min and max of ψ = h − z over the nodes (support points) of a cell.
   std::pair<double, double> nodal_pressure_head_range(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell) const;
   void solve_linear_system();
+  /// (a, b) at the quadrature points of `fe_values` on `cell` (`fine`: the cut-cell rule), cached.
+  const std::vector<HeadLossCoefficients> &cell_coefficients(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+                                                             const dealii::FEValues<dim> &fe_values, bool fine) const;
   void record_cycle(int cycle);
 
   // The nonlinear solve and its continuation (seepage_solve.cpp).
@@ -184,6 +203,9 @@ class SeepageProblem {
   std::ostream *progress_;
   std::optional<ManufacturedData<dim>> manufactured_;
   std::vector<HeadLossCoefficients> coefficients_;  ///< (a, b) per material (closure registry)
+  std::function<HeadLossCoefficients(const dealii::Point<dim> &)> resistance_field_;  ///< empty: sharp zones
+  /// (a, b) per active cell at the quadrature points of the coarse [0] and the cut-cell rule [1].
+  mutable std::array<std::vector<std::vector<HeadLossCoefficients>>, 2> field_cache_;
   bool level_from_discharge_ = false;
   double target_discharge_ = 0.0;
   double upstream_level_ = 0.0, tailwater_level_ = 0.0;

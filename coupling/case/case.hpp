@@ -168,6 +168,10 @@ struct ReferenceSettings {
   int max_active_set_iterations;
   double refine_fraction;             ///< fraction of cells refined by the Kelly indicator per cycle
   double discharge_tolerance;         ///< |Q_in − q| / q that ends the upstream-level search
+  /// The porosity behind each cell's (a, b): the zones' n_w up to sharp faces, or the particles'
+  /// kernel-smoothed φ(x) at isph.particle_spacing (seepage-reference §12.7, isph/porous/skeleton_field.hpp).
+  enum class Porosity { sharp, particle_kernel };
+  Porosity porosity;
 };
 
 struct Case {

@@ -413,6 +413,9 @@ class CaseReader {
     r.tolerance = tolerance.positive();
     if (r.tolerance >= 1.0) tolerance.fail("expected a relative tolerance below 1, found " + tolerance.found());
     r.max_iterations = static_cast<int>(s.get("max_iterations").integer(1));
+    r.porosity = s.get("porosity").choice({"sharp", "particle_kernel"}) == "particle_kernel"
+                     ? ReferenceSettings::Porosity::particle_kernel
+                     : ReferenceSettings::Porosity::sharp;
 
     // Regularisation and continuation (seepage-reference §3.4, §4.1): ε in (0, 1], δ > 0, both
     // shrinking from start to end; δ defaults to 4 cells of the initial mesh and to one cell of the

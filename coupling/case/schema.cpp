@@ -96,6 +96,7 @@ const CaseSchema &shared_case_schema() {
     {"reference.active_set_c0", "number", "-", "10", "seepage-face active set: c = c0 · A_ii in Λ + c (h − z) > 0 (§5.2)"},
     {"reference.max_active_set_iterations", "integer", "-", "50", "active-set iteration limit per solve"},
     {"reference.refine_fraction", "number", "-", "0.3", "fraction of cells refined by the Kelly indicator per adaptive cycle (phreatic line and exit point always)"},
+    {"reference.porosity", "choice", "-", "sharp", "porosity behind the head-loss coefficients: sharp (each zone's n_w up to its faces) or particle_kernel (the kernel-smoothed φ(x) and grain-size blend the particle solver sees at isph.particle_spacing; seepage-reference §12.7)"},
     {"reference.discharge_tolerance", "number", "-", "1.0e-4", "upstream-level search (no reservoir_level): stop when Q_in is within tolerance · q of q (§7.2)"},
   });
   // clang-format on

@@ -98,7 +98,7 @@ const Region *porous_zone_at(const Case &c, const Vec2 &p) {
 }  // namespace
 
 SeepageComparison compare_with_reference(const Case &c, const fs::path &run_dir, const reference::Seepage &fe,
-                                         double tolerance) {
+                                         const reference::Seepage *fe_kernel, double tolerance) {
   SeepageComparison out;
   out.case_name = c.name;
   out.run_directory = fs::absolute(run_dir);
@@ -137,6 +137,11 @@ SeepageComparison compare_with_reference(const Case &c, const fs::path &run_dir,
     const ColumnStatistics st = column_statistics(run.rows, column_of(run, c.probe_points[k].name), out.window_from, out.window_to);
     out.probes.push_back({c.probe_points[k].name, points[k], st.mean, st.std, fe_heads[k], st.mean - fe_heads[k],
                           (st.mean - fe_heads[k]) / H1});
+  }
+  if (fe_kernel) {
+    out.fe_kernel_upstream_level = fe_kernel->summary().upstream_level;
+    const std::vector<double> heads = fe_kernel->pressure_head_at(points);
+    for (std::size_t k = 0; k < heads.size(); ++k) out.probes[k].fe_kernel = heads[k];
   }
 
   // Fields over the snapshots of the window.
@@ -261,10 +266,11 @@ nlohmann::json jnum(double v) { return std::isfinite(v) ? nlohmann::json(v) : nl
 
 void write_comparison(const SeepageComparison &c, const fs::path &dir) {
   std::ostringstream probes, profile, phreatic, interfaces;
-  probes << "probe,x,z,isph_head,isph_std,fe_head,difference,relative_to_H1\n";
+  probes << "probe,x,z,isph_head,isph_std,fe_head,difference,relative_to_H1,fe_kernel_head,relative_to_fe_kernel\n";
   for (const ProbeComparison &p : c.probes)
     probes << p.name << "," << num(p.position.x()) << "," << num(p.position.y()) << "," << num(p.isph) << ","
-           << num(p.isph_std) << "," << num(p.fe) << "," << num(p.difference) << "," << num(p.relative) << "\n";
+           << num(p.isph_std) << "," << num(p.fe) << "," << num(p.difference) << "," << num(p.relative) << ","
+           << num(p.fe_kernel) << "," << num((p.isph - p.fe_kernel) / c.fe_upstream_level) << "\n";
   profile << "x,isph_head,isph_std,fe_head\n";
   for (const ProfilePoint &p : c.base_profile)
     profile << num(p.x) << "," << num(p.isph) << "," << num(p.isph_std) << "," << num(p.fe) << "\n";
@@ -286,6 +292,7 @@ void write_comparison(const SeepageComparison &c, const fs::path &dir) {
   j["run_directory"] = c.run_directory.string();
   j["tolerance"] = c.tolerance;
   j["fe_upstream_level"] = c.fe_upstream_level;
+  j["fe_kernel_upstream_level"] = jnum(c.fe_kernel_upstream_level);
   j["isph_upstream_level"] = jnum(c.isph_upstream_level);
   j["steady"] = c.steady;
   j["steady_time"] = jnum(c.steady_time);

@@ -20,6 +20,7 @@ struct ProbeComparison {
   double fe;              ///< FE pressure head [m]
   double difference;      ///< isph − fe [m]
   double relative;        ///< difference / H1 (FE upstream level)
+  double fe_kernel = NAN; ///< FE pressure head with the particles' porosity field, if run [m]
 };
 
 struct ProfilePoint {
@@ -43,6 +44,9 @@ struct SeepageComparison {
   std::string case_name;
   std::filesystem::path run_directory;  ///< the particle run compared
   double fe_upstream_level = 0.0;
+  /// The FE with the particles' kernel-smoothed porosity (reference.porosity: particle_kernel):
+  /// the part of ISPH − FE that the smoothing of the zone faces explains (benchmarks.md §7).
+  double fe_kernel_upstream_level = NAN;
   double isph_upstream_level = NAN;  ///< the time-averaged gauge station named "reservoir", if any
   bool steady = false;
   double steady_time = NAN;
@@ -59,9 +63,11 @@ struct SeepageComparison {
 };
 
 /// Compares the run in `run_directory` (its summary.json, probes.csv and snapshots) with the solved
-/// reference. Throws std::runtime_error if the run's outputs are missing.
+/// reference; `fe_kernel` (may be null) is the reference solved with the particles' porosity field.
+/// Throws std::runtime_error if the run's outputs are missing.
 SeepageComparison compare_with_reference(const Case &c, const std::filesystem::path &run_directory,
-                                         const reference::Seepage &fe, double tolerance);
+                                         const reference::Seepage &fe, const reference::Seepage *fe_kernel,
+                                         double tolerance);
 
 /// OUT/compare.csv, base_profile.csv, phreatic_lines.csv, interfaces.csv and comparison.json.
 void write_comparison(const SeepageComparison &comparison, const std::filesystem::path &directory);

@@ -12,6 +12,7 @@
 #include "isph/io/atomic_file.hpp"
 #include "isph/run/simulation.hpp"
 #include "isph/setup/case_schema.hpp"
+#include "isph/setup/continuum_reference.hpp"
 #include "reference/seepage.hpp"
 
 namespace isph {
@@ -78,11 +79,18 @@ std::string variant_section(const Variant &v, const SeepageComparison &c) {
     s << "- discharge q = " << g(c.q) << " m²/s; ISPH Q_in " << g(c.isph_discharge_in) << " ("
       << pct(c.isph_discharge_in / c.q - 1) << "), Q_out " << g(c.isph_discharge_out) << " ("
       << pct(c.isph_discharge_out / c.q - 1) << ")\n";
-  s << "- L2 difference of the pressure head over the saturated porous body: " << pct(c.l2_head) << " of H1\n\n";
-  s << "| probe | x [m] | ISPH ψ [m] | ± std | FE ψ [m] | ISPH − FE [m] | / H1 |\n|---|---|---|---|---|---|---|\n";
+  s << "- L2 difference of the pressure head over the saturated porous body: " << pct(c.l2_head) << " of H1\n";
+  if (std::isfinite(c.fe_kernel_upstream_level))
+    s << "- FE with the particles' kernel-smoothed porosity (`reference.porosity: particle_kernel`, the 2h bands at "
+         "every face): H1 = "
+      << g(c.fe_kernel_upstream_level) << " m (" << pct((c.fe_kernel_upstream_level - c.fe_upstream_level) / c.fe_upstream_level)
+      << " of the sharp FE): the part of ISPH − FE that the smoothing of the faces explains at this spacing\n";
+  s << "\n| probe | x [m] | ISPH ψ [m] | ± std | FE ψ [m] | ISPH − FE [m] | / H1 | FE, particles' φ [m] | ISPH − it / H1 |\n"
+       "|---|---|---|---|---|---|---|---|---|\n";
   for (const ProbeComparison &p : c.probes)
     s << "| " << p.name << " | " << g(p.position.x()) << " | " << g(p.isph) << " | " << g(p.isph_std) << " | " << g(p.fe)
-      << " | " << g(p.difference, "%+.4f") << " | " << pct(p.relative) << " |\n";
+      << " | " << g(p.difference, "%+.4f") << " | " << pct(p.relative) << " | " << g(p.fe_kernel) << " | "
+      << pct((p.isph - p.fe_kernel) / c.fe_upstream_level) << " |\n";
   s << "\nInterfaces (samples 2h either side of each wetted face; gradient of ψ across it, particle volume ratio "
        "inside/outside against n_out/n_in):\n\n| interface | kind | (x, z) | ISPH ∂ψ/∂n | FE ∂ψ/∂n | V ratio | expected |\n"
        "|---|---|---|---|---|---|---|\n";
@@ -91,7 +99,8 @@ std::string variant_section(const Variant &v, const SeepageComparison &c) {
       << ") | " << g(i.isph_gradient, "%.3f") << " | " << g(i.fe_gradient, "%.3f") << " | " << g(i.volume_ratio, "%.3f")
       << " | " << g(i.expected_ratio, "%.3f") << " |\n";
   s << "\nTables: `" << prefix << "compare.csv`, `" << prefix << "base_profile.csv`, `" << prefix
-    << "phreatic_lines.csv`, `" << prefix << "interfaces.csv`; the runs: `" << prefix << "isph/`, `" << prefix << "seepage/`.\n";
+    << "phreatic_lines.csv`, `" << prefix << "interfaces.csv`; the runs: `" << prefix << "isph/`, `" << prefix << "seepage/`"
+    << (std::isfinite(c.fe_kernel_upstream_level) ? ", `" + prefix + "seepage_particle_porosity/`" : std::string()) << ".\n";
   return s.str();
 }
 
@@ -108,14 +117,29 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
     if (name.empty()) name = c.name, description = c.description;
     fs::create_directories(v.directory);
     out << "compare " << c.name << (v.label.empty() ? "" : " [" + v.label + "]") << ": the FE reference\n";
-    reference::Seepage fe(c);
+    const std::unique_ptr<reference::Seepage> fe = make_continuum_reference(c, nullptr);
     try {
-      fe.run();
+      fe->run();
     } catch (const reference::NonConvergence &e) {
       err << "isph compare: " << c.file << ": the reference did not converge: " << e.what() << "\n";
       return exit_code::diverged;
     }
-    write_seepage_results(c, fe, v.directory / "seepage");
+    // The same FE with the particles' porosity separates the smoothing of the faces from the rest.
+    std::unique_ptr<reference::Seepage> fe_kernel;
+    if (c.reference.porosity == ReferenceSettings::Porosity::sharp) {
+      out << "compare " << c.name << (v.label.empty() ? "" : " [" + v.label + "]")
+          << ": the FE reference with the particles' porosity field\n";
+      fe_kernel = make_continuum_reference(c, ReferenceSettings::Porosity::particle_kernel, nullptr);
+      try {
+        fe_kernel->run();
+      } catch (const reference::NonConvergence &e) {
+        err << "isph compare: " << c.file << ": the reference with the particles' porosity did not converge (left out): "
+            << e.what() << "\n";
+        fe_kernel.reset();
+      }
+    }
+    write_seepage_results(c, *fe, v.directory / "seepage");
+    if (fe_kernel) write_seepage_results(c, *fe_kernel, v.directory / "seepage_particle_porosity");
     fs::path run_dir = v.directory / "isph";
     if (options.run_directory) {
       run_dir = *options.run_directory;
@@ -128,7 +152,7 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
       const RunOutcome outcome = run_simulation(c, run, out, err);
       if (outcome != RunOutcome::completed) return outcome == RunOutcome::failed ? exit_code::diverged : exit_code::interrupted;
     }
-    results.push_back(compare_with_reference(c, run_dir, fe, options.tolerance));
+    results.push_back(compare_with_reference(c, run_dir, *fe, fe_kernel.get(), options.tolerance));
     write_comparison(results.back(), v.directory);
     out << results.back().verdict << "\n";
   }

@@ -14,6 +14,7 @@
 #include "isph/app/exit_codes.hpp"
 #include "isph/app/setup_report.hpp"
 #include "isph/io/atomic_file.hpp"
+#include "isph/setup/continuum_reference.hpp"
 #include "reference/seepage.hpp"
 
 namespace isph {
@@ -64,6 +65,9 @@ std::string phreatic_csv(const reference::Seepage &seepage) {
 nlohmann::json summary_json(const Case &c, const reference::Seepage &seepage) {
   const reference::SeepageSummary &s = seepage.summary();
   nlohmann::json j = provenance_json(c);
+  j["porosity"] = c.reference.porosity == ReferenceSettings::Porosity::particle_kernel
+                      ? "particle_kernel (the particles' φ(x) at isph.particle_spacing)"
+                      : "sharp";
   j["upstream_level"] = s.upstream_level;
   j["upstream_level_source"] = s.level_from_discharge ? "found from boundaries.inflow.unit_discharge"
                                                       : "boundaries.reservoir_level";
@@ -143,7 +147,8 @@ void write_seepage_results(const Case &c, const reference::Seepage &seepage, con
 
 int run_seepage(const SeepageOptions &options, std::ostream &out, std::ostream &err) {
   const Case c = load_case(options.case_file, options.overrides);
-  reference::Seepage seepage(c, &out);
+  const std::unique_ptr<reference::Seepage> fe = make_continuum_reference(c, &out);
+  reference::Seepage &seepage = *fe;
   out << "case       " << c.name << "  (" << c.file << ")\n"
       << "reference  Q" << c.reference.degree << ", mesh size " << g(c.reference.mesh_size) << " m, "
       << c.reference.global_refinements << " global refinements, " << c.reference.adaptive_cycles << " adaptive cycles\n";

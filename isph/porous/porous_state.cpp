@@ -19,6 +19,26 @@ int dominant_material(const std::array<double, Case::max_materials> &share, std:
 
 }  // namespace
 
+PorousSample porous_sample(const PorousMedium &medium, const SkeletonSum &sum, double nu, double g) {
+  PorousSample s;
+  s.phi = std::clamp(1.0 - sum.solid / medium.skeleton_shepard, medium.phi_floor, 1.0);
+  if (!(sum.solid > 0.0 && s.phi < 1.0)) return s;
+  s.material = dominant_material(sum.share, medium.materials.size());
+  const double d_c = sum.grain / sum.solid;
+  Resistance &blend = s.resistance;
+  for (std::size_t m = 0; m < medium.materials.size(); ++m) {
+    if (sum.share[m] <= 0.0) continue;
+    const PorousMedium::MaterialData &data = medium.materials[m];
+    const Resistance r = evaluate_resistance(*data.closure, data.parameters, s.phi, d_c, nu, g);
+    const double weight = sum.share[m] / sum.solid;
+    blend.c1 += weight * r.c1;
+    blend.c2 += weight * r.c2;
+    blend.head.a += weight * r.head.a;
+    blend.head.b += weight * r.head.b;
+  }
+  return s;
+}
+
 template <int dim>
 void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<dim> &skeleton,
                            const std::vector<Vec<dim>> &u, ParticleSet<dim> &p, PorousRates &rates) {
@@ -31,38 +51,24 @@ void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<
   const auto &kernel = context.kernel;
   const double V0 = context.V0, g = context.gravity.norm(), gamma_s = medium.skeleton_shepard;
   const bool variable = context.volume_variation();
-  const std::size_t materials = medium.materials.size();
   const auto &x = p.position;
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    double solid = 0.0, rate = 0.0, grain = 0.0;
-    std::array<double, Case::max_materials> share{};  // per material, for the closure blend
+    SkeletonSum sum;
+    double rate = 0.0;
     for_each_pair(i, skeleton, context.grid, x, kernel.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
-      const PorousMedium::MaterialData &m = medium.materials[p.material[j]];
-      const double w = m.solid_fraction * p.volume[j] * kernel.W(d);
-      solid += w;
-      rate -= m.solid_fraction * p.volume[j] * kernel.F_over_r(d) * r.dot(u[i]);
-      grain += w * m.d50;
-      share[p.material[j]] += w;
+      sum.add(medium, p.material[j], p.volume[j], kernel.W(d));
+      rate -= medium.materials[p.material[j]].solid_fraction * p.volume[j] * kernel.F_over_r(d) * r.dot(u[i]);
     });
-    const double phi = std::clamp(1.0 - solid / gamma_s, medium.phi_floor, 1.0);
-    p.volume_fraction[i] = phi;
-    p.volume[i] = variable ? V0 / phi : V0;
+    const PorousSample s = porous_sample(medium, sum, context.nu, g);
+    p.volume_fraction[i] = s.phi;
+    p.volume[i] = variable ? V0 / s.phi : V0;
     p.mass[i] = context.rho0 * p.volume[i];
     rates.phi_rate[i] = rate / gamma_s;
-    p.material[i] = -1;
-    if (solid > 0.0 && phi < 1.0) {
-      p.material[i] = dominant_material(share, materials);
-      const double d_c = grain / solid;
-      for (std::size_t m = 0; m < materials; ++m) {
-        if (share[m] <= 0.0) continue;
-        const PorousMedium::MaterialData &data = medium.materials[m];
-        const Resistance r = evaluate_resistance(*data.closure, data.parameters, phi, d_c, context.nu, g);
-        rates.drag_c1[i] += share[m] / solid * r.c1;
-        rates.drag_c2[i] += share[m] / solid * r.c2;
-      }
-    }
+    p.material[i] = s.material;
+    rates.drag_c1[i] = s.resistance.c1;
+    rates.drag_c2[i] = s.resistance.c2;
   }
 }
 

@@ -8,13 +8,42 @@
 //
 // and the drag coefficients c1, c2 of formulation §3.2 at the local φ_i, with the grain size and
 // the closure of each material weighted by its skeleton share in the kernel (formulation §3.6).
+#include <array>
 #include <vector>
 
 #include "isph/neighbours/neighbour_list.hpp"
+#include "isph/porous/porous_medium.hpp"
 #include "isph/particles/particle_set.hpp"
 #include "isph/step/step_context.hpp"
 
 namespace isph {
+
+/// The skeleton sums at one point: Σ φ_p,j V_s,j W_ij in all, weighted by the grain size, and per
+/// material (its share of the closure blend, formulation §3.6).
+struct SkeletonSum {
+  double solid = 0.0, grain = 0.0;
+  std::array<double, Case::max_materials> share{};
+
+  /// Adds skeleton point j of `material` with kernel value `W`.
+  void add(const PorousMedium &medium, int material, double volume, double W) {
+    const PorousMedium::MaterialData &m = medium.materials[material];
+    const double w = m.solid_fraction * volume * W;
+    solid += w;
+    grain += w * m.d50;
+    share[material] += w;
+  }
+};
+
+/// The porous state the skeleton sums give at a point.
+struct PorousSample {
+  double phi = 1.0;   ///< fluid fraction (formulation §4.2, clipped to [φ_floor, 1])
+  int material = -1;  ///< the material with the largest skeleton share (−1 in clear water)
+  Resistance resistance{{0.0, 0.0}, 0.0, 0.0, 0.0, 0.0};  ///< the closures blended by share (c1, c2, a, b)
+};
+
+/// φ and the blended closure of one skeleton sum (formulation §4.2, §3.2, §3.6): one definition for
+/// the particles and for the FE run with the particles' porosity field.
+PorousSample porous_sample(const PorousMedium &medium, const SkeletonSum &sum, double nu, double g);
 
 /// Per particle (zero except for fluid particles near the skeleton).
 struct PorousRates {

@@ -7,6 +7,7 @@
 
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/neighbours/cell_index.hpp"
+#include "isph/setup/continuum_reference.hpp"
 #include "isph/setup/initial_particles.hpp"
 #include "reference/seepage.hpp"
 
@@ -18,7 +19,7 @@ const char *const key = "isph.initial_state";
 
 std::unique_ptr<reference::Seepage> reference_for(const Case &c, std::ostream *progress) {
   try {
-    return std::make_unique<reference::Seepage>(c, progress);
+    return make_continuum_reference(c, progress);
   } catch (const CaseError &e) {
     c.fail(key, "seepage starts from the continuum reference, which refuses this case (" + e.key_path() + ": " +
                     e.message() + ")");

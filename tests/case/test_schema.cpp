@@ -80,6 +80,7 @@ TEST(Schema, EveryKeyOfTheSchemaIsReadWhenPresent) {
   EXPECT_EQ(c.isph.schemes.choice("isph.hl_normalisation"), "lattice");
   EXPECT_EQ(c.isph.ppe.solver, "bicgstab");
   EXPECT_EQ(c.reference.degree, 1);
+  EXPECT_EQ(c.reference.porosity, ReferenceSettings::Porosity::particle_kernel);
 }
 
 TEST(Schema, PatternsResolve) {

@@ -104,4 +104,5 @@ reference:
   active_set_c0: 20
   max_active_set_iterations: 40
   refine_fraction: 0.25
+  porosity: particle_kernel
   discharge_tolerance: 1.0e-5

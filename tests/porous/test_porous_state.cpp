@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "isph/porous/skeleton_field.hpp"
 #include "tests/solver/solver_fixture.hpp"
 
 namespace isph {
@@ -139,6 +140,48 @@ TEST(PorousTwoLayerHydrostatics, HeadsVolumesAndNoJumpAtThePorousPorousFace) {
   EXPECT_GT(gravel, 20);
   EXPECT_GT(coarse, 20);
   check_still_water(run, 0.6, {0.50, 0.40, 0.30, 0.20, 0.10, 0.02}, 0.2, 6.0);
+}
+
+}  // namespace
+}  // namespace isph
+
+namespace isph {
+namespace {
+
+// The porous state as a field of position (isph/porous/skeleton_field.hpp, what the FE runs with
+// for reference.porosity: particle_kernel) is the particles' own: at every fluid particle of a
+// two-material layer as the solver evaluated it at the start, the same φ (summation order aside:
+// 1e-14) and material, and deep in each layer the closure of that layer's porosity (to the lattice
+// ripple of φ, 1e-4 relative: 1e-3 on a and b).
+TEST(SkeletonField, IsThePorousStateOfTheParticlesAtTheirPositions) {
+  testing_support::SolverRun run(read(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml"));
+  const ParticleSet<2> &p = run.particles();
+  const StepContext<2> context(run.c);
+  const SkeletonField<2> field(context, p);
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    const PorousSample s = field.at(p.position[i]);
+    EXPECT_NEAR(s.phi, p.volume_fraction[i], 1e-14);
+    EXPECT_EQ(s.material, p.material[i]);
+    ++checked;
+  }
+  EXPECT_GT(checked, 200);
+  const double g = run.c.gravity.norm(), nu = run.c.fluid.kinematic_viscosity;
+  for (std::size_t m = 0; m < run.c.materials.size(); ++m) {
+    const Material &mat = run.c.materials[m];
+    // A point deep inside the region of this material: the centroid of its porous region.
+    for (const Region &r : run.c.regions) {
+      if (r.kind != RegionKind::porous || r.material != static_cast<int>(m)) continue;
+      Vec2 centre = Vec2::Zero();
+      for (const Vec2 &v : r.polygon.vertices()) centre += v / static_cast<double>(r.polygon.vertices().size());
+      const PorousSample s = field.at(centre);
+      const Resistance expected = evaluate_resistance(*mat.closure, mat.parameters, mat.porosity, mat.d50, nu, g);
+      EXPECT_NEAR(s.phi, mat.porosity, 1e-4);
+      EXPECT_NEAR(s.resistance.head.a / expected.head.a, 1.0, 1e-3) << mat.name;
+      EXPECT_NEAR(s.resistance.head.b / expected.head.b, 1.0, 1e-3) << mat.name;
+    }
+  }
 }
 
 }  // namespace

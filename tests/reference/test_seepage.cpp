@@ -21,7 +21,11 @@
 #include "reference/dupuit.hpp"
 
 #include "reference/seepage_problem.hpp"
+#include "coupling/discretisation/particle_layout.hpp"
+#include "isph/porous/skeleton_field.hpp"
 #include "isph/setup/case_schema.hpp"
+#include "isph/setup/continuum_reference.hpp"
+#include "isph/setup/initial_particles.hpp"
 
 namespace isph::reference {
 namespace {
@@ -291,6 +295,37 @@ TEST(SeepageV3, DarcyRectangularDamPassesTheCharnyDischarge) {
     EXPECT_GT(s.exit_point[1], r.H2);    // ... and the exit point lies above the tailwater
     EXPECT_NEAR(s.exit_point[0], r.L, 1e-12);
   }
+}
+
+// V7 with the particles' porosity (reference.porosity: particle_kernel). Charny's argument needs only
+// a conductivity that varies along the flow: integrating q a(x) = −∂/∂x [∫₀^H h dz − H²/2] from the
+// seepage face to the reservoir gives q = (H1² − H2²) / (2 ∫₀^L a dx) exactly. With the skeleton
+// under the floor and the crest 0.2 m above the water, the particles' a(x, y) depends on x alone
+// where water flows, so the FE discharge must be Charny's with the band-integrated resistance — the
+// 2h bands at both faces lower ∫ a by ≈ 2 · 0.64 h · a (docs/validation.md §6.6), +4.8 % on q here,
+// and the FE must resolve that from the sharp value to the 0.5 % of V3.
+TEST(SeepageV7, DarcyDamWithTheParticlesPorosityPassesTheCharnyDischargeOfItsMeanResistance) {
+  const double H1 = 1.0, H2 = 0.2, L = 1.0;
+  Case c = rectangular_dam(L, 1.2 * H1, darcy_resistance(0.01), "{reservoir_level: 1.0, tailwater_level: 0.2}",
+                           "{mesh_size: 0.05, adaptive_cycles: 2, porosity: particle_kernel}");
+  const StepContext<2> context(c);
+  const SkeletonField<2> field(context, make_initial_particles(c, make_particle_layout(c)));
+  // ∫₀^L a dx at mid-depth by the composite Simpson rule (a is C² in x: error ≪ 1e-6).
+  const int n = 4000;
+  double integral = 0.0;
+  for (int k = 0; k <= n; ++k) {
+    const double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+    integral += w * field.at(Vec2(L * k / n, 0.5 * H1)).resistance.head.a;
+  }
+  integral *= L / n / 3.0;
+  const double q_band = (H1 * H1 - H2 * H2) / (2.0 * integral), q_sharp = 0.01 * (H1 * H1 - H2 * H2) / (2.0 * L);
+  const std::unique_ptr<Seepage> fe = make_continuum_reference(c, nullptr);
+  fe->run();
+  const double q = fe->summary().discharge_in;
+  std::cout << "  ∫a dx = " << integral << " s (sharp " << L / 0.01 << "): Charny q " << q_band << " (sharp " << q_sharp
+            << "), FE " << q << " (error " << 100.0 * (q / q_band - 1.0) << " %)\n";
+  EXPECT_NEAR(q / q_band, 1.0, 0.005);
+  EXPECT_GT(q_band / q_sharp - 1.0, 0.03);  // the bands are resolved: the sharp value is well outside
 }
 
 // ------------------------------------------------------------------------------------------------
