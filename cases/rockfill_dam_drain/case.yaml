@@ -58,6 +58,11 @@ isph:
   end_time: 500.0
   output_interval: 5.0
   probe_interval: 0.1
+  # Steady seepage compresses the water in the pores (ECS is dynamic and fades as the flow
+  # settles): 4–8 % after 100 s without this term, and the heads 2–5 % of H1 low
+  # (docs/validation.md §6.6). γ = 0.01 keeps Γ/Γ_lat at 1.
+  schemes:
+    density_relaxation: 0.01
 
 reference:
   mesh_size: 0.05

@@ -53,10 +53,11 @@ TEST(RockfillDam, CoarseRunFromTheSeepageStateAgreesWithTheReference) {
 namespace isph {
 namespace {
 
-// The other two shipped rockfill cases run (every shipped case is a regression test): 3 s from the
-// FE state at d_0 = 0.04 m. The water keeps entering and leaving, the bookkeeping closes, and the
-// heads at the transducers stay within 10 % of H1 of the FE state they started from (a start that
-// blew up or drained would leave that band within a second; measured within 4 %).
+// The protection layer runs 3 s from the FE state at d_0 = 0.04 m (every shipped case is a
+// regression test). The water keeps entering and leaving, the bookkeeping closes, and the heads at
+// the transducers stay within 10 % of H1 of the FE state they started from (a start that blew up
+// or drained would leave that band within a second; measured 6.0 % at P4 with the case's density
+// relaxation).
 void expect_short_run_holds_the_seepage_state(const std::string &name, const std::vector<std::string> &extra) {
   const fs::path out = fresh_directory("short_" + name);
   std::vector<std::string> a{"compare", std::string(ISPH_SOURCE_DIR) + "/cases/" + name + "/case.yaml", "-o", out.string(),
@@ -75,8 +76,23 @@ void expect_short_run_holds_the_seepage_state(const std::string &name, const std
   fs::remove_all(out);
 }
 
-TEST(RockfillDamDrain, ShortRunFromTheSeepageStateHoldsIt) {
-  expect_short_run_holds_the_seepage_state("rockfill_dam_drain", {});
+// The drain case (n_w2 = 0.8) runs to steady state and agrees within the 5 % of H1 of benchmarks.md
+// §7. A 3 s run no longer tells whether the FE state holds: with the density relaxation of the
+// case, P1 first rises by up to 11 % of H1 (t = 2–4 s) and is back within 1 % by t ≈ 30 s
+// (docs/validation.md §6.5). Measured: steady (5 s / 3 mm) at t = 13.1 s, P1–P4 within 3.5 %.
+TEST(RockfillDamDrain, CoarseRunFromTheSeepageStateAgreesWithTheReference) {
+  const fs::path out = fresh_directory("rockfill_drain_compare");
+  const auto r = run_isph({"compare", std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam_drain/case.yaml", "-o",
+                           out.string(), "--set", "isph.particle_spacing=0.04", "--set", "isph.initial_state=seepage",
+                           "--set", "isph.steady_state.window=5", "--set", "isph.steady_state.tolerance=0.003", "--set",
+                           "isph.end_time=90", "--set", "isph.output_interval=1", "--progress", "0"});
+  ASSERT_EQ(r.code, exit_code::ok) << r.err;
+  const nlohmann::json c = read_json(out / "comparison.json");
+  ASSERT_TRUE(c["steady"].get<bool>()) << c.dump(2);
+  EXPECT_LE(c["max_probe_difference_relative_to_H1"].get<double>(), 0.05) << c.dump(2);
+  const nlohmann::json s = read_json(out / "isph" / "summary.json");
+  EXPECT_LT(std::abs(s["open_boundaries"]["volume_balance"].get<double>()), 1e-11);
+  fs::remove_all(out);
 }
 
 TEST(RockfillProtectionLayer, ShortRunFromTheSeepageStateHoldsIt) {
