@@ -21,7 +21,8 @@ isph_test(test_coupling
   SOURCES case/test_case_loading.cpp case/test_malformed_cases.cpp case/test_schema.cpp
           geometry/test_polygon.cpp materials/test_resistance.cpp
           discretisation/test_particle_layout.cpp discretisation/test_zone_mesh.cpp
-  LIBRARIES isph_particle_layout isph_zone_mesh isph_setup)
+          comparison/test_measured_profiles.cpp
+  LIBRARIES isph_particle_layout isph_zone_mesh isph_setup isph_comparison)
 
 isph_test(test_solver
   SOURCES solver/test_kernel.cpp solver/test_neighbours.cpp solver/test_linear_solvers.cpp
