@@ -41,8 +41,8 @@ isph_test(test_porous
   LIBRARIES isph_solver isph_setup)
 
 isph_test(test_isph
-  SOURCES io/test_snapshot.cpp app/test_cli.cpp app/test_run.cpp app/test_rockfill_dam.cpp
-  LIBRARIES isph_app)
+  SOURCES io/test_snapshot.cpp app/test_cli.cpp app/test_run.cpp app/test_rockfill_dam.cpp app/test_liu_profiles.cpp
+  LIBRARIES isph_app isph_comparison)
 
 isph_test(test_reference
   SOURCES reference/test_zone_triangulation.cpp reference/test_constitutive.cpp reference/test_seepage.cpp

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "coupling/comparison/run_records.hpp"
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/diagnostics/probes.hpp"
 #include "isph/io/atomic_file.hpp"
@@ -20,57 +21,6 @@ namespace isph {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct RunRecords {
-  nlohmann::json summary;
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-};
-
-RunRecords read_run(const fs::path &dir) {
-  RunRecords r;
-  std::ifstream s(dir / "summary.json");
-  if (!s) throw std::runtime_error("no ISPH run in " + dir.string() + " (summary.json missing)");
-  r.summary = nlohmann::json::parse(s);
-  std::ifstream csv(dir / "probes.csv");
-  if (!csv) throw std::runtime_error("no probes.csv in " + dir.string());
-  std::string line, cell;
-  std::getline(csv, line);
-  for (std::istringstream header(line); std::getline(header, cell, ',');) r.columns.push_back(cell);
-  while (std::getline(csv, line)) {
-    std::vector<double> row;
-    for (std::istringstream in(line); std::getline(in, cell, ',');) {
-      char *end = nullptr;
-      const double v = cell == "nan" ? NAN : std::strtod(cell.c_str(), &end);
-      if (cell != "nan" && (end == cell.c_str() || *end != '\0'))
-        throw std::runtime_error((dir / "probes.csv").string() + ": not a number: '" + cell + "'");
-      row.push_back(v);
-    }
-    if (row.size() == r.columns.size()) r.rows.push_back(std::move(row));
-  }
-  return r;
-}
-
-std::size_t column_of(const RunRecords &r, const std::string &name) {
-  const auto it = std::find(r.columns.begin(), r.columns.end(), name);
-  if (it == r.columns.end()) throw std::runtime_error("probes.csv has no column '" + name + "'");
-  return static_cast<std::size_t>(it - r.columns.begin());
-}
-
-/// The snapshots of the run with time in [from, to], read whole.
-std::vector<ParticleSet<2>> snapshots_in(const fs::path &dir, double from, double to) {
-  std::vector<fs::path> files;
-  if (fs::exists(dir / "snapshots"))
-    for (const auto &e : fs::directory_iterator(dir / "snapshots"))
-      if (e.path().extension() == ".h5") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  std::vector<ParticleSet<2>> sets;
-  for (const fs::path &f : files) {
-    const double time = Hdf5File(f, Hdf5File::Mode::read).attribute_double("time");  // no particles read
-    if (time >= from - 1e-9 && time <= to + 1e-9) sets.push_back(read_particle_snapshot(f));
-  }
-  return sets;
-}
 
 double mean_of(const std::vector<double> &v) {
   double s = 0;
