@@ -34,12 +34,7 @@ double ProbeSampler<dim>::pressure_head(const Vec<dim> &point) const {
   // The particles of the 3^D cells around the point (cells are at least the support wide), summed
   // in index order so the result does not depend on the cell layout.
   std::vector<std::uint32_t> near;
-  const std::array<long, dim> centre = context_.grid.cell_of(point);
-  std::array<long, dim> c;
-  for (int k = 0; k < (dim == 2 ? 9 : 27); ++k) {
-    for (int d = 0, rest = k; d < dim; ++d, rest /= 3) c[d] = centre[d] + rest % 3 - 1;
-    cells_.for_each_in_cell(context_.grid, c, [&](std::uint32_t j) { near.push_back(j); });
-  }
+  cells_.for_each_near(context_.grid, point, [&](std::uint32_t j) { near.push_back(j); });
   std::sort(near.begin(), near.end());
   Matrix moments = Matrix::Zero();
   Vector rhs = Vector::Zero();

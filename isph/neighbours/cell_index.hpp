@@ -36,6 +36,17 @@ class CellIndex {
     const std::uint64_t k = grid.key_of_cell(c);
     for (std::uint64_t s = cell_begin_[k]; s < cell_begin_[k + 1]; ++s) f(order_[s]);
   }
+  /// Calls f(j) for every particle in the 3^D cells around the cell of x: with cells at least the
+  /// kernel support wide, a superset of the particles within the support of x.
+  template <typename F>
+  void for_each_near(const CellGrid<dim> &grid, const Vec<dim> &x, F &&f) const {
+    const std::array<long, dim> centre = grid.cell_of(x);
+    std::array<long, dim> c;
+    for (int k = 0; k < (dim == 2 ? 9 : 27); ++k) {
+      for (int d = 0, rest = k; d < dim; ++d, rest /= 3) c[d] = centre[d] + rest % 3 - 1;
+      for_each_in_cell(grid, c, f);
+    }
+  }
 
  private:
   std::vector<std::uint64_t> key_, cell_begin_, fill_;

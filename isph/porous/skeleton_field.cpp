@@ -19,19 +19,11 @@ template <int dim>
 PorousSample SkeletonField<dim>::at(const Vec<dim> &x) const {
   SkeletonSum sum;
   if (!medium_.empty()) {
-    // The grid's cells are at least the support wide: the neighbours are in the adjacent cells.
-    const std::array<long, dim> centre = grid_.cell_of(x);
     const double support = kernel_.support();
-    int stencil = 1;
-    for (int d = 0; d < dim; ++d) stencil *= 3;
-    for (int k = 0; k < stencil; ++k) {
-      std::array<long, dim> cell = centre;
-      for (int d = 0, rest = k; d < dim; ++d, rest /= 3) cell[d] += rest % 3 - 1;
-      cells_.for_each_in_cell(grid_, cell, [&](std::uint32_t j) {
-        const double d = grid_.displacement(x, position_[j]).norm();
-        if (d < support) sum.add(medium_, material_[j], volume_[j], kernel_.W(d));
-      });
-    }
+    cells_.for_each_near(grid_, x, [&](std::uint32_t j) {
+      const double d = grid_.displacement(x, position_[j]).norm();
+      if (d < support) sum.add(medium_, material_[j], volume_[j], kernel_.W(d));
+    });
   }
   return porous_sample(medium_, sum, nu_, g_);
 }

@@ -45,16 +45,11 @@ void set_boundary_pressures(const Case &c, ParticleSet<2> &p) {
     if (!is_boundary(p.kind[b])) continue;
     double best = support;
     std::size_t nearest = p.size();
-    std::array<long, 2> cell;
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) {
-        cell = {cells.cell(b)[0] + dx, cells.cell(b)[1] + dy};
-        cells.for_each_in_cell(grid, cell, [&](std::uint32_t f) {
-          if (p.kind[f] != ParticleKind::fluid) return;
-          const double d = (p.position[f] - p.position[b]).norm();
-          if (d < best || (d == best && f < nearest)) best = d, nearest = f;  // ties: the lowest index
-        });
-      }
+    cells.for_each_near(grid, p.position[b], [&](std::uint32_t f) {
+      if (p.kind[f] != ParticleKind::fluid) return;
+      const double d = (p.position[f] - p.position[b]).norm();
+      if (d < best || (d == best && f < nearest)) best = d, nearest = f;  // ties: the lowest index
+    });
     if (nearest < p.size())
       p.pressure[b] = p.pressure[nearest] + rho_g * (p.position[nearest].y() - p.position[b].y());
   }

@@ -302,7 +302,7 @@ TEST(SeepageV3, DarcyRectangularDamPassesTheCharnyDischarge) {
 // seepage face to the reservoir gives q = (H1² − H2²) / (2 ∫₀^L a dx) exactly. With the skeleton
 // under the floor and the crest 0.2 m above the water, the particles' a(x, y) depends on x alone
 // where water flows, so the FE discharge must be Charny's with the band-integrated resistance — the
-// 2h bands at both faces lower ∫ a by ≈ 2 · 0.64 h · a (docs/validation.md §6.6), +4.8 % on q here,
+// 2h bands at both faces lower ∫ a by ≈ 2 · 0.64 h · a (docs/validation.md §6.7), +4.8 % on q here,
 // and the FE must resolve that from the sharp value to the 0.5 % of V3.
 TEST(SeepageV7, DarcyDamWithTheParticlesPorosityPassesTheCharnyDischargeOfItsMeanResistance) {
   const double H1 = 1.0, H2 = 0.2, L = 1.0;
