@@ -48,6 +48,25 @@ probes:
     x0750: 0.75
     x0850: 0.85
 
+measured:       # the digitised free surface (data/README.md), scored by `isph compare` (benchmarks.md §3.6)
+  profiles:
+    t00: {time: 0.0, file: data/liu1999_t0.0.dat}
+    t02: {time: 0.2, file: data/liu1999_t0.2.dat}
+    t04: {time: 0.4, file: data/liu1999_t0.4.dat}
+    t06: {time: 0.6, file: data/liu1999_t0.6.dat}
+    t08: {time: 0.8, file: data/liu1999_t0.8.dat}
+    t10: {time: 1.0, file: data/liu1999_t1.0.dat}
+    t12: {time: 1.2, file: data/liu1999_t1.2.dat}
+    t14: {time: 1.4, file: data/liu1999_t1.4.dat}
+    t16: {time: 1.6, file: data/liu1999_t1.6.dat}
+    t18: {time: 1.8, file: data/liu1999_t1.8.dat}
+    t20: {time: 2.0, file: data/liu1999_t2.0.dat}
+    t22: {time: 2.2, file: data/liu1999_t2.2.dat}
+  gauge: x0445  # the dam centre, against the profile-derived values of benchmarks.md §3.5
+  score_from: 0.4
+  score_to: 2.2
+  rms_target: 0.01
+
 isph:
   particle_spacing: 0.005
   dt_max: 8.0e-4

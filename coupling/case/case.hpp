@@ -81,6 +81,21 @@ struct GaugeStation {
   double x;  ///< free-surface elevation is recorded at this abscissa [m]
 };
 
+/// Measured free-surface profiles a transient run is scored against (benchmarks.md §3.3, §3.6;
+/// read by coupling/comparison/measured_profiles.hpp when `isph compare` runs).
+struct MeasuredProfileFile {
+  std::string name;  ///< the key below measured.profiles
+  double time;       ///< [s]
+  std::string file;  ///< resolved against the case file's folder
+};
+
+struct MeasuredData {
+  std::vector<MeasuredProfileFile> profiles;  ///< in time order
+  std::string gauge;                          ///< a gauge station plotted against the profiles' η at its x ("" for none)
+  double score_from, score_to;                ///< data times pooled into the overall RMS [s]
+  double rms_target;                          ///< the verdict: overall RMS at most this [m]
+};
+
 /// The values of the keys the particle solver's schemes contribute to the schema (isph/schemes/),
 /// by key path. Each scheme reads its own; the loader has checked type and range.
 class SchemeSettings {
@@ -194,6 +209,7 @@ struct Case {
   Boundaries boundaries;
   std::vector<PointProbe> probe_points;
   std::vector<GaugeStation> gauge_stations;
+  std::optional<MeasuredData> measured;
   IsphSettings isph;
   ReferenceSettings reference;
 

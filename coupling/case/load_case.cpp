@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -115,7 +116,8 @@ void require_inside(const Field &list, const std::vector<Vec2> &points, const Bo
 
 class CaseReader {
  public:
-  CaseReader(CaseSource &source, const YAML::Node &root) : schema_(*source.schema), root_(source, root, "", "", root.Mark()) {}
+  CaseReader(CaseSource &source, const YAML::Node &root)
+      : schema_(*source.schema), file_(source.file), root_(source, root, "", "", root.Mark()) {}
 
   Case read() {
     Case c;
@@ -139,6 +141,7 @@ class CaseReader {
     read_walls(c);
     read_boundaries(c);
     read_probes(c);
+    read_measured(c);
     read_reference(c);
     check_consistency(c);
     return c;
@@ -280,6 +283,49 @@ class CaseReader {
         s.fail("gauge station x = " + s.found() + " lies outside the domain " + format_box(c.domain));
       c.gauge_stations.push_back({s.name(), x});
     }
+  }
+
+  void read_measured(Case &c) {
+    const Field m = root_.section("measured");
+    const Field profiles = m.section("profiles");
+    if (!profiles.defined()) {
+      if (m.defined()) m.fail_at_key("expected measured.profiles: the data the other keys of this section refer to");
+      return;
+    }
+    MeasuredData d;
+    const std::filesystem::path folder = std::filesystem::path(file_).parent_path();
+    for (const Field &p : profiles.entries()) {
+      const Field time = p.get("time");
+      const double t = time.nonnegative();
+      const Field file = p.get("file");
+      const std::string name = file.string();
+      if (name.empty()) file.fail("expected the path of a data file, found an empty string");
+      for (std::size_t k = 0; k < d.profiles.size(); ++k)
+        if (d.profiles[k].time == t) time.fail("profile '" + d.profiles[k].name + "' has the same time, " + time.found() + " s");
+      d.profiles.push_back({p.name(), t, (folder / name).lexically_normal().string()});
+    }
+    if (d.profiles.empty()) profiles.fail_at_key("expected at least one profile");
+    std::sort(d.profiles.begin(), d.profiles.end(), [](const auto &a, const auto &b) { return a.time < b.time; });
+
+    const Field gauge = m.get("gauge");
+    if (gauge.defined()) {
+      d.gauge = gauge.string();
+      std::vector<std::string> names;
+      for (const GaugeStation &s : c.gauge_stations) names.push_back(s.name);
+      if (std::find(names.begin(), names.end(), d.gauge) == names.end()) {
+        const std::string guess = did_you_mean(d.gauge, names);
+        gauge.fail("expected the name of a probes.stations entry, found '" + d.gauge + "'" +
+                   (guess.empty() ? std::string() : " (did you mean '" + guess + "'?)"));
+      }
+    }
+    d.score_from = m.get("score_from").nonnegative();
+    const Field to = m.get("score_to");
+    d.score_to = to.defined() ? to.nonnegative() : d.profiles.back().time;
+    if (d.score_to < d.score_from)
+      (to.defined() ? to : m.get("score_from")).fail("the scoring window [" + std::to_string(d.score_from) + ", " +
+                                                   std::to_string(d.score_to) + "] s is empty");
+    d.rms_target = m.get("rms_target").positive();
+    c.measured = std::move(d);
   }
 
   void read_isph(Case &c) {
@@ -572,6 +618,7 @@ class CaseReader {
   }
 
   const CaseSchema &schema_;
+  std::string file_;  ///< the case file, for paths given relative to it
   Field root_;
 };
 

@@ -50,6 +50,13 @@ const CaseSchema &shared_case_schema() {
     {"probes.points.<name>", "point", "m", "none", "point where the pressure head p/(ρg) is recorded"},
     {"probes.stations.<name>", "number", "m", "none", "abscissa x where the free-surface elevation is recorded"},
 
+    {"measured.profiles.<name>.time", "number", "s", "required", "time of a measured free-surface profile η(x) (benchmarks.md §3.3)"},
+    {"measured.profiles.<name>.file", "string", "-", "required", "its data file, relative to the case file: '#' comment lines, then one \"x eta\" pair [m] per line, x ascending"},
+    {"measured.gauge", "string", "-", "none", "a probes.stations name: its time series is plotted against the profiles' η at its x (benchmarks.md §3.5)"},
+    {"measured.score_from", "number", "s", "0", "first data time pooled into the overall RMS (benchmarks.md §3.6)"},
+    {"measured.score_to", "number", "s", "auto", "last data time pooled into the overall RMS (auto: the last profile)"},
+    {"measured.rms_target", "number", "m", "0.01", "verdict of `isph compare`: the overall RMS at most this (benchmarks.md §3.6: 10 mm, the digitisation noise is ±5 mm)"},
+
     {"isph.particle_spacing", "number", "m", "required", "reference particle spacing d_0 (V_0 = d_0^D)"},
     {"isph.skeleton_spacing", "number", "m", "auto", "porous-skeleton lattice spacing d_s (auto: d_0/2, so φ has no lattice ripple)"},
     {"isph.smoothing_ratio", "number", "-", "1.2", "h = ratio · (V_0 / min n_w)^(1/D) (formulation §7)"},

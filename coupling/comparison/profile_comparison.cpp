@@ -26,13 +26,48 @@ ProfileProtocol benchmark_protocol(const Case &c, double from, double to) {
   return p;
 }
 
+ProfileProtocol measured_protocol(const Case &c) {
+  if (!c.measured) throw std::logic_error("measured_protocol: the case has no measured data");
+  return benchmark_protocol(c, c.measured->score_from, c.measured->score_to);
+}
+
+std::vector<MeasuredProfile> read_measured_profiles(const MeasuredData &measured) {
+  std::vector<MeasuredProfile> profiles;
+  for (const MeasuredProfileFile &f : measured.profiles) profiles.push_back(read_measured_profile(f.file, f.time));
+  return profiles;
+}
+
+void require_snapshots_at_data_times(const Case &c) {
+  if (!c.measured) return;
+  const double interval = c.isph.output_interval;
+  for (const MeasuredProfileFile &f : c.measured->profiles) {
+    if (f.time > c.isph.end_time + 1e-12) continue;  // after the run: listed unscored
+    // Snapshots fall on the first step at or past each multiple of the interval: within dt_max.
+    const double off = f.time - interval * std::round(f.time / interval);
+    if (std::abs(off) > 1e-9 * std::max(1.0, f.time)) {
+      std::ostringstream m;
+      m << "the snapshots every " << interval << " s miss the measured profile '" << f.name << "' at t = " << f.time
+        << " s; use an interval that divides the data times (e.g. 0.1)";
+      c.fail("isph.output_interval", m.str());
+    }
+  }
+}
+
 ProfileComparison compare_with_profiles(const Case &c, const std::filesystem::path &run_dir,
                                         const std::vector<MeasuredProfile> &profiles, const ProfileProtocol &protocol) {
   const std::vector<SnapshotFile> snapshots = snapshot_files(run_dir);
   const StepContext<2> context(c);
   ProfileComparison out;
+  out.protocol = protocol;
+  const double run_end = snapshots.empty() ? 0.0 : snapshots.back().time;
   double pooled = 0.0;
   for (const MeasuredProfile &data : profiles) {
+    if (!snapshots.empty() && data.time > run_end + c.isph.dt_max + 1e-12) {
+      out.scores.push_back({data.time, std::numeric_limits<double>::quiet_NaN(), {}, {}, 0,
+                            std::numeric_limits<double>::quiet_NaN()});
+      ++out.unreached;
+      continue;
+    }
     const SnapshotFile *nearest = nullptr;
     for (const SnapshotFile &s : snapshots)
       if (!nearest || std::abs(s.time - data.time) < std::abs(nearest->time - data.time)) nearest = &s;
@@ -45,7 +80,7 @@ ProfileComparison compare_with_profiles(const Case &c, const std::filesystem::pa
     }
     const ParticleSet<2> particles = read_particle_snapshot(nearest->file);
     const ProbeSampler<2> sampler(context, particles);
-    ProfileScore score{data.time, nearest->time, {}, 0, 0.0};
+    ProfileScore score{data.time, nearest->time, nearest->file, {}, 0, 0.0};
     double sum = 0.0;
     for (const Vec2 &point : data.points) {
       bool scored = true;

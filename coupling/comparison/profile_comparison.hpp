@@ -29,7 +29,8 @@ struct ProfileSample {
 
 struct ProfileScore {
   double time;           ///< of the data [s]
-  double snapshot_time;  ///< of the run's snapshot [s]
+  double snapshot_time;  ///< of the run's snapshot [s] (NaN: after the end of the run, not scored)
+  std::filesystem::path snapshot;
   std::vector<ProfileSample> samples;
   int scored = 0;
   double rms = 0.0;      ///< over the scored samples [m] (NaN if none)
@@ -37,12 +38,23 @@ struct ProfileScore {
 
 struct ProfileComparison {
   std::vector<ProfileScore> scores;  ///< one per data time, in data order
+  ProfileProtocol protocol;
   int points = 0;                    ///< scored points at the data times of the window
   double rms = 0.0;                  ///< pooled over them [m]
+  int unreached = 0;                 ///< data times after the end of the run (not scored)
 };
 
-/// Scores the run in `run_directory` against the profiles. Throws std::runtime_error if the run
-/// has no snapshot within dt_max of a data time (write snapshots at the data times).
+/// The protocol of a case's `measured` section: benchmark_protocol over its scoring window.
+ProfileProtocol measured_protocol(const Case &c);
+/// The profiles a case's `measured` section names, read. Throws DataError.
+std::vector<MeasuredProfile> read_measured_profiles(const MeasuredData &measured);
+/// Refuses (Case::fail at isph.output_interval) a snapshot schedule that misses a data time up to
+/// the end of the run, before anything is run.
+void require_snapshots_at_data_times(const Case &c);
+
+/// Scores the run in `run_directory` against the profiles. Data times after the run's last
+/// snapshot are listed unscored; throws std::runtime_error if the run has no snapshot within dt_max
+/// of an earlier data time (write snapshots at the data times).
 ProfileComparison compare_with_profiles(const Case &c, const std::filesystem::path &run_directory,
                                         const std::vector<MeasuredProfile> &profiles, const ProfileProtocol &protocol);
 

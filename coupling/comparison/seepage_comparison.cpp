@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "coupling/comparison/run_records.hpp"
+#include "coupling/comparison/table_format.hpp"
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/diagnostics/probes.hpp"
 #include "isph/io/atomic_file.hpp"
@@ -204,17 +205,9 @@ SeepageComparison compare_with_reference(const Case &c, const fs::path &run_dir,
   return out;
 }
 
-namespace {
-std::string num(double v) {
-  if (!std::isfinite(v)) return "nan";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-nlohmann::json jnum(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-}  // namespace
-
 void write_comparison(const SeepageComparison &c, const fs::path &dir) {
+  const auto num = csv_number;
+  const auto jnum = json_number;
   std::ostringstream probes, profile, phreatic, interfaces;
   probes << "probe,x,z,isph_head,isph_std,fe_head,difference,relative_to_H1,fe_kernel_head,relative_to_fe_kernel\n";
   for (const ProbeComparison &p : c.probes)

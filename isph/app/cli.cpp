@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "coupling/case/case.hpp"
+#include "coupling/comparison/measured_profiles.hpp"
 #include "isph/app/check_command.hpp"
 #include "isph/app/compare_command.hpp"
 #include "isph/app/exit_codes.hpp"
@@ -61,14 +62,16 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
   CompareOptions compare;
   std::string compare_run;
   CLI::App *compare_command = app.add_subcommand(
-      "compare", "run the particle solver and the FE reference on a case and compare them (OUT/report.md)");
+      "compare",
+      "run the particle solver on a case and compare it with the FE reference, or with the measured profiles of its "
+      "`measured` section (OUT/report.md)");
   add_case_options(*compare_command, compare.case_file, compare.overrides);
-  compare_command->add_option("-o,--output", compare.output_directory, "write OUT/report.md, OUT/compare.csv, plots, both runs")
+  compare_command->add_option("-o,--output", compare.output_directory, "write OUT/report.md, the tables, the plots and the runs")
       ->required()
       ->type_name("OUT");
   compare_command->add_option("--run", compare_run, "reuse this `isph run` output directory instead of running")->type_name("DIR");
   compare_command->add_option("--study", compare.study, "one variant per value, all in one report")->type_name("KEY=V1,V2,...");
-  compare_command->add_option("--tolerance", compare.tolerance, "verdict tolerance as a fraction of H1")
+  compare_command->add_option("--tolerance", compare.tolerance, "verdict tolerance as a fraction of H1 (against the FE reference)")
       ->default_val(0.05)
       ->check(CLI::Range(1e-6, 1.0));
   compare_command->add_option("--threads", compare.threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
@@ -101,6 +104,9 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
     }
     if (*seepage_command) return run_seepage(seepage, out, err);
   } catch (const CaseError &e) {
+    err << e.what() << "\n";
+    return exit_code::bad_input;
+  } catch (const DataError &e) {
     err << e.what() << "\n";
     return exit_code::bad_input;
   } catch (const std::invalid_argument &e) {

@@ -7,10 +7,12 @@
 #include <sstream>
 
 #include "coupling/comparison/seepage_comparison.hpp"
+#include "coupling/comparison/table_format.hpp"
+#include "isph/app/compare_profiles.hpp"
+#include "isph/app/compare_variants.hpp"
 #include "isph/app/exit_codes.hpp"
 #include "isph/app/seepage_command.hpp"
 #include "isph/io/atomic_file.hpp"
-#include "isph/run/simulation.hpp"
 #include "isph/setup/case_schema.hpp"
 #include "isph/setup/continuum_reference.hpp"
 #include "reference/seepage.hpp"
@@ -21,53 +23,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Variant {
-  std::string label;  ///< "" for a single comparison
-  std::vector<std::string> overrides;
-  fs::path directory;
-};
+std::string pct(double v) { return report_number(100 * v, "%+.2f %%"); }
+std::string g(double v, const char *format = "%.4g") { return report_number(v, format); }
 
-std::vector<Variant> variants_of(const CompareOptions &o) {
-  const fs::path out(o.output_directory);
-  if (o.study.empty()) return {{"", o.overrides, out}};
-  const std::size_t eq = o.study.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == o.study.size())
-    throw std::invalid_argument("--study expects KEY=V1,V2,…, found '" + o.study + "'");
-  const std::string key = o.study.substr(0, eq);
-  std::vector<Variant> v;
-  std::istringstream values(o.study.substr(eq + 1));
-  for (std::string value; std::getline(values, value, ',');) {
-    if (value.empty() || value.find_first_of("/\\") != std::string::npos || value == "." || value == "..")
-      throw std::invalid_argument("--study value '" + value + "' cannot name a variant folder (empty, '.', '..' or a path separator)");
-    std::vector<std::string> overrides = o.overrides;
-    overrides.push_back(key + "=" + value);
-    const std::string label = key.substr(key.rfind('.') + 1) + "=" + value;
-    v.push_back({label, overrides, out / label});
-  }
-  return v;
-}
-
-/// The argument quoted for the POSIX shell: in single quotes, each ' written as '\''.
-std::string shell_quoted(const std::string &s) {
-  std::string q = "'";
-  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-std::string pct(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char b[32];
-  std::snprintf(b, sizeof b, "%+.2f %%", 100 * v);
-  return b;
-}
-std::string g(double v, const char *format = "%.4g") {
-  if (!std::isfinite(v)) return "n/a";
-  char b[32];
-  std::snprintf(b, sizeof b, format, v);
-  return b;
-}
-
-std::string variant_section(const Variant &v, const SeepageComparison &c) {
+std::string variant_section(const CompareVariant &v, const SeepageComparison &c) {
   std::ostringstream s;
   const std::string prefix = v.label.empty() ? "" : v.label + "/";
   s << "\n## " << (v.label.empty() ? "Result" : v.label) << "\n\n**" << c.verdict << "**\n\n";
@@ -104,19 +63,16 @@ std::string variant_section(const Variant &v, const SeepageComparison &c) {
   return s.str();
 }
 
-}  // namespace
-
-int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &err) {
-  const std::vector<Variant> variants = variants_of(options);
-  if (options.run_directory && variants.size() > 1)
-    throw std::invalid_argument("--run reuses one particle run; it cannot be combined with --study");
+/// The particle run against the FE reference on the same case (benchmarks.md §7).
+int compare_with_continuum(const CompareOptions &options, std::ostream &out, std::ostream &err) {
+  const std::vector<CompareVariant> variants = compare_variants(options);
   std::vector<SeepageComparison> results;
   std::string name, description;  // of the case, for the report
-  for (const Variant &v : variants) {
+  for (const CompareVariant &v : variants) {
     const Case c = load_case(options.case_file, v.overrides);
     if (name.empty()) name = c.name, description = c.description;
     fs::create_directories(v.directory);
-    out << "compare " << c.name << (v.label.empty() ? "" : " [" + v.label + "]") << ": the FE reference\n";
+    out << "compare " << variant_tag(c, v) << ": the FE reference\n";
     const std::unique_ptr<reference::Seepage> fe = make_continuum_reference(c, nullptr);
     try {
       fe->run();
@@ -127,8 +83,7 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
     // The same FE with the particles' porosity separates the smoothing of the faces from the rest.
     std::unique_ptr<reference::Seepage> fe_kernel;
     if (c.reference.porosity == ReferenceSettings::Porosity::sharp) {
-      out << "compare " << c.name << (v.label.empty() ? "" : " [" + v.label + "]")
-          << ": the FE reference with the particles' porosity field\n";
+      out << "compare " << variant_tag(c, v) << ": the FE reference with the particles' porosity field\n";
       fe_kernel = make_continuum_reference(c, ReferenceSettings::Porosity::particle_kernel, nullptr);
       try {
         fe_kernel->run();
@@ -140,18 +95,8 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
     }
     write_seepage_results(c, *fe, v.directory / "seepage");
     if (fe_kernel) write_seepage_results(c, *fe_kernel, v.directory / "seepage_particle_porosity");
-    fs::path run_dir = v.directory / "isph";
-    if (options.run_directory) {
-      run_dir = *options.run_directory;
-    } else {
-      out << "compare " << c.name << (v.label.empty() ? "" : " [" + v.label + "]") << ": the particle run\n";
-      RunOptions run;
-      run.output = run_dir;
-      run.threads = options.threads;
-      run.progress_seconds = options.progress_seconds;
-      const RunOutcome outcome = run_simulation(c, run, out, err);
-      if (outcome != RunOutcome::completed) return outcome == RunOutcome::failed ? exit_code::diverged : exit_code::interrupted;
-    }
+    fs::path run_dir;
+    if (const int code = particle_run(c, options, v, run_dir, out, err); code != exit_code::ok) return code;
     results.push_back(compare_with_reference(c, run_dir, *fe, fe_kernel.get(), options.tolerance));
     write_comparison(results.back(), v.directory);
     out << results.back().verdict << "\n";
@@ -159,13 +104,7 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
 
   // Plots of every variant together, then the report that embeds them.
   const fs::path dir(options.output_directory);
-  std::ostringstream command;
-  command << "/usr/bin/python3 " << shell_quoted(std::string(ISPH_SOURCE_DIR) + "/scripts/plot_compare.py") << " "
-          << shell_quoted(dir.string());
-  for (const Variant &v : variants) command << " " << shell_quoted(v.label + "::" + v.directory.string());
-  command << " > " << shell_quoted((dir / "plots.log").string()) << " 2>&1";
-  const bool plotted = std::system(command.str().c_str()) == 0;
-  if (!plotted) err << "isph compare: the plots failed (see " << (dir / "plots.log").string() << "); the tables are written\n";
+  const bool plotted = plot("plot_compare.py", dir, variants, err);
 
   std::ostringstream report;
   report << "# " << name << ": ISPH against the FE seepage reference\n\n" << description << "\n\n";
@@ -183,6 +122,16 @@ int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &
   write_text_atomically(dir / "report.md", report.str());
   out << "report: " << (dir / "report.md").string() << "\n";
   return exit_code::ok;
+}
+
+}  // namespace
+
+int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &err) {
+  const Case c = load_case(options.case_file, compare_variants(options).front().overrides);
+  if (!c.measured && !c.boundaries.inflow && !c.boundaries.reservoir_level)
+    c.fail("boundaries", "nothing to compare with: isph compare needs the FE reference (boundaries.inflow or "
+                         "boundaries.reservoir_level) or measured data (measured.profiles)");
+  return c.measured ? compare_with_measured(options, out, err) : compare_with_continuum(options, out, err);
 }
 
 }  // namespace isph

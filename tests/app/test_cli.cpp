@@ -1,4 +1,5 @@
 // The `isph` command driven in-process: exit codes, help, version, `check` outputs.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -267,6 +268,17 @@ TEST(Cli, SeepageWithoutLevelsExitsTwo) {
   EXPECT_EQ(r.code, exit_code::bad_input);
   EXPECT_THAT(r.err, HasSubstr("boundaries.reservoir_level: the continuum reference needs boundaries.reservoir_level "
                                "or boundaries.inflow.unit_discharge"));
+  fs::remove_all(dir);
+}
+
+// A case with neither the FE reference's levels nor measured data has nothing to compare with.
+TEST(Cli, CompareWithNothingToCompareWithExitsTwo) {
+  const fs::path dir = fresh_directory("cli_compare_nothing");
+  const CliResult r = run_isph({"compare", (source_dir / "cases/dam_break/case.yaml").string(), "-o", (dir / "out").string()});
+  EXPECT_EQ(r.code, exit_code::bad_input);
+  EXPECT_THAT(r.err, HasSubstr(": boundaries: nothing to compare with: isph compare needs the FE reference"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }
 

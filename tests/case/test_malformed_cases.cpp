@@ -272,6 +272,28 @@ TEST(MalformedCase, NoWater) {
   expect_case_error(join(lines), {7, 1, "regions", "the case has no water"});
 }
 
+// Measured profiles (docs/case-format.md "Measured data"): two profiles at one time, a gauge that is
+// not a station, an empty scoring window, other keys without the profiles.
+TEST(MalformedCase, MeasuredProfilesAtTheSameTime) {
+  expect_case_error(with_inserted(14, "measured: {profiles: {a: {time: 0.2, file: a.dat}, b: {time: 0.2, file: b.dat}}}"),
+                    {15, 62, "measured.profiles.b.time", "profile 'a' has the same time, '0.2' s"});
+}
+
+TEST(MalformedCase, MeasuredGaugeThatIsNotAStation) {
+  expect_case_error(with_inserted(14, "measured: {profiles: {a: {time: 0.2, file: a.dat}}, gauge: p1}"),
+                    {15, 60, "measured.gauge", "expected the name of a probes.stations entry, found 'p1'"});
+}
+
+TEST(MalformedCase, MeasuredScoringWindowEmpty) {
+  expect_case_error(with_inserted(14, "measured: {profiles: {a: {time: 0.2, file: a.dat}}, score_from: 0.5, score_to: 0.4}"),
+                    {15, 80, "measured.score_to", "the scoring window [0.500000, 0.400000] s is empty"});
+}
+
+TEST(MalformedCase, MeasuredKeysWithoutProfiles) {
+  expect_case_error(with_inserted(14, "measured: {score_from: 0.5}"),
+                    {15, 1, "measured", "expected measured.profiles"});
+}
+
 TEST(MalformedCase, EmptyFile) { expect_case_error("", {0, 0, "name", "missing required key"}); }
 
 }  // namespace

@@ -81,6 +81,9 @@ TEST(Schema, EveryKeyOfTheSchemaIsReadWhenPresent) {
   EXPECT_EQ(c.isph.ppe.solver, "bicgstab");
   EXPECT_EQ(c.reference.degree, 1);
   EXPECT_EQ(c.reference.porosity, ReferenceSettings::Porosity::particle_kernel);
+  ASSERT_TRUE(c.measured);
+  EXPECT_EQ(c.measured->profiles.at(0).file, (source_dir / "tests/data/data/early.dat").lexically_normal().string());
+  EXPECT_EQ(c.measured->gauge, "S1");
 }
 
 TEST(Schema, PatternsResolve) {

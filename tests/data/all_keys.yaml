@@ -54,6 +54,13 @@ probes:
     P1: [1.5, 0.0]
   stations:
     S1: 0.5
+measured:
+  profiles:
+    early: {time: 0.5, file: data/early.dat}
+  gauge: S1
+  score_from: 0.2
+  score_to: 1.0
+  rms_target: 0.02
 isph:
   particle_spacing: 0.02
   skeleton_spacing: 0.02
