@@ -42,6 +42,7 @@ isph_test(test_porous
 
 isph_test(test_isph
   SOURCES io/test_snapshot.cpp app/test_cli.cpp app/test_run.cpp app/test_rockfill_dam.cpp app/test_liu_profiles.cpp
+          app/test_hostile_input.cpp
   LIBRARIES isph_app isph_comparison)
 
 isph_test(test_reference

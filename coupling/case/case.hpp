@@ -163,6 +163,10 @@ struct IsphSettings {
   SteadyStateSettings steady_state;
   FreeSurfaceSettings free_surface;
   PpeSettings ppe;
+
+  /// The smallest time step a run may take, 1e-9 end_time: below it a run would need more than 10^9
+  /// steps, and t + Δt stops resolving Δt long before double precision does.
+  double time_step_floor() const { return 1e-9 * end_time; }
 };
 
 struct ReferenceSettings {

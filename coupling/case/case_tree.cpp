@@ -186,19 +186,19 @@ double Field::nonnegative() const {
   return v;
 }
 
-long Field::integer(long min_value) const {
-  long v = 0;
+int Field::integer(int min_value, int max_value) const {
+  long long v = 0;
   bool ok = node_.IsScalar();
   if (ok) {
     try {
-      v = node_.as<long>();
+      v = node_.as<long long>();
     } catch (const YAML::Exception &) {
       ok = false;
     }
   }
-  if (!ok) fail("expected an integer, found " + found());
-  if (v < min_value) fail("expected an integer >= " + std::to_string(min_value) + ", found " + found());
-  return v;
+  if (!ok || v < min_value || v > max_value)
+    fail("expected an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "], found " + found());
+  return static_cast<int>(v);
 }
 
 bool Field::boolean() const {

@@ -58,7 +58,9 @@ class Field {
   double number() const;
   double positive() const;
   double nonnegative() const;
-  long integer(long min_value) const;
+  /// An integer in [min_value, max_value]: every integer key has a range that fits an int, so no
+  /// value is ever cut (0x100000000 is refused, not read as 0).
+  int integer(int min_value, int max_value) const;
   bool boolean() const;
   std::string string() const;
   std::string choice(const std::vector<std::string> &options) const;

@@ -104,8 +104,11 @@ std::vector<std::string> closure_names() {
 
 Slip read_slip(const Field &f) { return f.choice({"no_slip", "free_slip"}) == "free_slip" ? Slip::free_slip : Slip::no_slip; }
 
+/// Wall and buffer layers: ⌈2h/d_0⌉ is 2–4 (formulation §7); more than this is a mistake.
+constexpr int max_layers = 64;
+
 /// Layers given as an integer, or 0 for auto.
-int read_layers(const Field &f) { return f.defined() ? static_cast<int>(f.integer(1)) : 0; }
+int read_layers(const Field &f) { return f.defined() ? f.integer(1, max_layers) : 0; }
 
 /// Vertex-by-vertex: each point of a list lies in the domain.
 void require_inside(const Field &list, const std::vector<Vec2> &points, const Box<2> &domain) {
@@ -124,7 +127,7 @@ class CaseReader {
     c.name = root_.get("name").string();
     c.description = root_.get("description").string();
     const Field dimension = root_.get("dimension");
-    c.dimension = static_cast<int>(dimension.integer(2));
+    c.dimension = dimension.integer(2, 3);
     if (c.dimension == 3) dimension.fail("3-D cases are not supported yet; expected 2, found 3");
     if (c.dimension != 2) dimension.fail("expected 2, found " + dimension.found());
 
@@ -337,7 +340,7 @@ class CaseReader {
     i.smoothing_ratio = s.get("smoothing_ratio").positive();
     i.lattice_origin = s.get("lattice_origin").point();
     i.neighbour_skin = s.get("neighbour_skin").nonnegative();
-    i.reorder_interval = static_cast<int>(s.get("reorder_interval").integer(1));
+    i.reorder_interval = s.get("reorder_interval").integer(1, 1000000);
     const Field cfl = s.get("cfl");
     i.cfl = cfl.positive();
     if (i.cfl > 1.0) cfl.fail("expected a Courant number in (0, 1], found " + cfl.found());
@@ -390,7 +393,7 @@ class CaseReader {
     const Field tolerance = ppe.get("tolerance");
     i.ppe.tolerance = tolerance.positive();
     if (i.ppe.tolerance >= 1.0) tolerance.fail("expected a relative tolerance below 1, found " + tolerance.found());
-    i.ppe.max_iterations = static_cast<int>(ppe.get("max_iterations").integer(1));
+    i.ppe.max_iterations = ppe.get("max_iterations").integer(1, 100000);
     i.ppe.consistency_correction = ppe.get("consistency_correction").boolean();
     const Field rebuild = ppe.get("amg_rebuild_factor");
     i.ppe.amg_rebuild_factor = rebuild.positive();
@@ -436,8 +439,7 @@ class CaseReader {
     const Field s = root_.section("reference");
     ReferenceSettings &r = c.reference;
     const Field degree = s.get("degree");
-    r.degree = static_cast<int>(degree.integer(1));
-    if (r.degree > 4) degree.fail("expected a degree from 1 to 4, found " + degree.found());
+    r.degree = degree.integer(1, 4);
     const Field mesh_size = s.get("mesh_size");
     if (mesh_size.defined()) {
       r.mesh_size = mesh_size.positive();
@@ -453,12 +455,12 @@ class CaseReader {
         }
       r.mesh_size = (any ? extent.extent().maxCoeff() : c.domain.extent().maxCoeff()) / 40.0;
     }
-    r.global_refinements = static_cast<int>(s.get("global_refinements").integer(0));
-    r.adaptive_cycles = static_cast<int>(s.get("adaptive_cycles").integer(0));
+    r.global_refinements = s.get("global_refinements").integer(0, 12);
+    r.adaptive_cycles = s.get("adaptive_cycles").integer(0, 20);
     const Field tolerance = s.get("tolerance");
     r.tolerance = tolerance.positive();
     if (r.tolerance >= 1.0) tolerance.fail("expected a relative tolerance below 1, found " + tolerance.found());
-    r.max_iterations = static_cast<int>(s.get("max_iterations").integer(1));
+    r.max_iterations = s.get("max_iterations").integer(1, 100000);
     r.porosity = s.get("porosity").choice({"sharp", "particle_kernel"}) == "particle_kernel"
                      ? ReferenceSettings::Porosity::particle_kernel
                      : ReferenceSettings::Porosity::sharp;
@@ -485,9 +487,9 @@ class CaseReader {
     r.ramp = ramp == "centred"          ? ReferenceSettings::Ramp::centred
              : ramp == "linear_centred" ? ReferenceSettings::Ramp::linear_centred
                                         : ReferenceSettings::Ramp::linear_below;
-    r.continuation_steps = static_cast<int>(s.get("continuation_steps").integer(1));
+    r.continuation_steps = s.get("continuation_steps").integer(1, 1000);
     r.active_set_c0 = s.get("active_set_c0").positive();
-    r.max_active_set_iterations = static_cast<int>(s.get("max_active_set_iterations").integer(1));
+    r.max_active_set_iterations = s.get("max_active_set_iterations").integer(1, 100000);
     const Field fraction = s.get("refine_fraction");
     r.refine_fraction = fraction.positive();
     if (r.refine_fraction >= 1.0) fraction.fail("expected a fraction in (0, 1), found " + fraction.found());
@@ -497,6 +499,7 @@ class CaseReader {
   }
 
   void check_consistency(const Case &c) {
+    check_time_step_floor(c);
     const Field regions = root_.section("regions");
     // Porous zones must not overlap (a point belongs to one material), nor may fluid regions (a
     // point holds one particle). A fluid region may overlap porous ones: water initially in the pores.
@@ -614,6 +617,37 @@ class CaseReader {
           << " m); fluid enters at the inlet and leaves downstream of it";
         b.section("outflow").get("x").fail(s.str());
       }
+    }
+  }
+
+  /// Every bound of Δt (formulation §15) that does not depend on the flow, and every interval, at
+  /// or above IsphSettings::time_step_floor(): a run cannot freeze simulated time or spin in its schedule.
+  void check_time_step_floor(const Case &c) {
+    const double floor = c.isph.time_step_floor();
+    std::ostringstream bound;
+    bound << " the time-step floor 1e-9 isph.end_time = " << floor << " s (a run of more than 10^9 steps)";
+    const Field s = root_.section("isph");
+    if (c.isph.dt_max < floor) s.get("dt_max").fail("Δt_max = " + s.get("dt_max").found() + " s is below" + bound.str());
+    for (const char *key : {"output_interval", "probe_interval", "checkpoint_interval"}) {
+      const double interval = std::string(key) == "output_interval" ? c.isph.output_interval
+                              : std::string(key) == "probe_interval" ? c.isph.probe_interval
+                                                                     : c.isph.checkpoint_interval;
+      if (interval < floor) {
+        std::ostringstream m;
+        m << "an interval of " << interval << " s is below" << bound.str();
+        (s.has(key) ? s.get(key) : s.get("end_time")).fail(m.str());
+      }
+    }
+    const double h = c.smoothing_length(), g = c.gravity.stableNorm();
+    if (g > 0.0 && 0.25 * std::sqrt(h / g) < floor) {
+      std::ostringstream m;
+      m << "|g| = " << g << " m/s² limits Δt to 0.25 (h/|g|)^(1/2) = " << 0.25 * std::sqrt(h / g) << " s, below" << bound.str();
+      root_.get("gravity").fail(m.str());
+    }
+    if (0.125 * h * h / c.fluid.kinematic_viscosity < floor) {
+      std::ostringstream m;
+      m << "ν limits Δt to 0.125 h²/ν = " << 0.125 * h * h / c.fluid.kinematic_viscosity << " s, below" << bound.str();
+      root_.section("fluid").get("kinematic_viscosity").fail(m.str());
     }
   }
 

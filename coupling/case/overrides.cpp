@@ -1,6 +1,7 @@
 #include "coupling/case/overrides.hpp"
 
 #include <cctype>
+#include <limits>
 #include <vector>
 
 namespace isph {
@@ -20,6 +21,9 @@ std::vector<std::string> split_path(const std::string &path) {
 bool is_index(const std::string &s) {
   return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
 }
+/// The list index an all-digit path component names; any index of ten digits or more is past the
+/// end of every list a case holds (and would overflow the conversion).
+std::size_t index_of(const std::string &s) { return s.size() > 9 ? std::numeric_limits<std::size_t>::max() : std::stoul(s); }
 }  // namespace
 
 void apply_override(YAML::Node &root, const std::string &text, CaseSource &source) {
@@ -49,7 +53,7 @@ void apply_override(YAML::Node &root, const std::string &text, CaseSource &sourc
     walked += (i ? "." : "") + parts[i];
     YAML::Node next;
     if (current.IsSequence() && is_index(parts[i])) {
-      const std::size_t index = std::stoul(parts[i]);
+      const std::size_t index = index_of(parts[i]);
       if (index >= current.size())
         throw CaseError(where, walked, "index " + parts[i] + " is past the end of a list of " +
                                            std::to_string(current.size()));
@@ -68,9 +72,9 @@ void apply_override(YAML::Node &root, const std::string &text, CaseSource &sourc
   }
   const std::string &last = parts.back();
   if (current.IsSequence()) {
-    if (!is_index(last) || std::stoul(last) >= current.size())
+    if (!is_index(last) || index_of(last) >= current.size())
       throw CaseError(where, path, "expected an index below " + std::to_string(current.size()));
-    current[std::stoul(last)] = value;
+    current[index_of(last)] = value;
   } else if (current.IsMap() || current.IsNull()) {
     current[last] = value;
   } else {

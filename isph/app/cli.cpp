@@ -1,8 +1,13 @@
 #include "isph/app/cli.hpp"
 
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
 
 #include "coupling/case/case.hpp"
+#include "coupling/case/case_tree.hpp"
 #include "coupling/comparison/measured_profiles.hpp"
 #include "isph/app/check_command.hpp"
 #include "isph/app/compare_command.hpp"
@@ -15,6 +20,27 @@
 namespace isph {
 
 namespace {
+/// An argument as it may be echoed on one line: control characters as \xNN, cut at 200 characters.
+std::string shown_argument(const std::string &a) {
+  std::string s;
+  for (const unsigned char ch : a.substr(0, 200)) {
+    if (ch < 0x20 || ch == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", ch);
+      s += b;
+    } else {
+      s += static_cast<char>(ch);
+    }
+  }
+  return a.size() > 200 ? s + "…" : s;
+}
+
+std::string join_names(const std::vector<std::string> &names) {
+  std::string s;
+  for (std::size_t k = 0; k < names.size(); ++k) s += (k ? ", " : "") + names[k];
+  return s;
+}
+
 /// The options every case subcommand takes.
 void add_case_options(CLI::App &command, std::string &case_file, std::vector<std::string> &overrides) {
   command.add_option("CASE", case_file, "case file (YAML, see docs/case-format.md)")->required();
@@ -46,7 +72,7 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
       ->required()
       ->type_name("OUT");
   run_command->add_option("--restart", run_restart, "continue from a checkpoint (OUT/checkpoint.h5)")->type_name("CHECKPOINT");
-  run_command->add_option("--threads", run.run.threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  run_command->add_option("--threads", run.run.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   run_command->add_option("--progress", run.run.progress_seconds, "seconds between progress lines (0: none)")
       ->default_val(2.0);
   SeepageOptions seepage;
@@ -74,7 +100,7 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
   compare_command->add_option("--tolerance", compare.tolerance, "verdict tolerance as a fraction of H1 (against the FE reference)")
       ->default_val(0.05)
       ->check(CLI::Range(1e-6, 1.0));
-  compare_command->add_option("--threads", compare.threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  compare_command->add_option("--threads", compare.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   compare_command->add_option("--progress", compare.progress_seconds, "seconds between progress lines (0: none)")
       ->default_val(10.0);
 
@@ -83,11 +109,53 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
       app.add_subcommand("schemes", "list the registered schemes of the step with their citations, defaults and case keys");
   schemes_command->add_flag("--markdown", schemes_markdown, "print the case-key table of docs/case-format.md");
 
+  if (argc <= 1) {
+    err << "isph: a command is required: check, run, seepage, compare or schemes (isph --help)\n";
+    return exit_code::bad_input;
+  }
+  // An unknown first word is a mistyped command, not a missing one.
+  std::vector<std::string> commands;
+  for (const CLI::App *c : app.get_subcommands([](const CLI::App *) { return true; })) commands.push_back(c->get_name());
+  if (argc > 1 && argv[1][0] != '-' && std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+    const std::string guess = did_you_mean(argv[1], commands);
+    err << "isph: unknown command '" << shown_argument(argv[1]) << "'"
+        << (guess.empty() ? std::string() : " (did you mean '" + guess + "'?)") << "; the commands are "
+        << join_names(commands) << " (isph --help)\n";
+    return exit_code::bad_input;
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp &e) {
+    return app.exit(e, out, err) == 0 ? exit_code::ok : exit_code::bad_input;
+  } catch (const CLI::CallForAllHelp &e) {
+    return app.exit(e, out, err) == 0 ? exit_code::ok : exit_code::bad_input;
+  } catch (const CLI::CallForVersion &e) {
+    return app.exit(e, out, err) == 0 ? exit_code::ok : exit_code::bad_input;
   } catch (const CLI::ParseError &e) {
-    const int code = app.exit(e, out, err);
-    return code == 0 ? exit_code::ok : exit_code::bad_input;
+    // One line, as every other refusal: CLI11's message and where the usage is.
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    err << "isph: " << shown_argument(message) << " (isph " << (argc > 1 && argv[1][0] != '-' ? std::string(argv[1]) + " " : "")
+        << "--help)\n";
+    return exit_code::bad_input;
+  }
+
+  // An output folder must be one: '' would write into the working directory, and a file would
+  // fail only after the work is done.
+  for (const auto &[command, directory] : {std::pair<CLI::App *, const std::string *>{check_command, &check.output_directory},
+                                           {run_command, &run_output},
+                                           {seepage_command, &seepage.output_directory},
+                                           {compare_command, &compare.output_directory}}) {
+    if (!*command || command->get_option("--output")->count() == 0) continue;
+    std::error_code ec;
+    if (directory->empty()) {
+      err << "isph " << command->get_name() << ": -o: expected an output directory, found ''\n";
+      return exit_code::bad_input;
+    }
+    if (std::filesystem::exists(*directory, ec) && !std::filesystem::is_directory(*directory, ec)) {
+      err << "isph " << command->get_name() << ": -o: '" << shown_argument(*directory) << "' exists and is not a directory\n";
+      return exit_code::bad_input;
+    }
   }
 
   try {

@@ -67,6 +67,7 @@ StepReport IsphSolver<dim>::advance() {
   StepState<dim> &s = state_;
   // Δt from u^k (formulation §15; §11 computes it at the end of the previous step: the same number).
   s.dt = report.dt = stable_time_step(context_, particles_);
+  require_time_step_above_floor(context_, particles_, s.dt, step_, time_);
   update_neighbours(step_ % context_.settings.reorder_interval == 0, report);  // 1. neighbours at r^k
   {
     Stopwatch pairs(report.t_pairs);

@@ -12,4 +12,10 @@ namespace isph {
 template <int dim>
 double stable_time_step(const StepContext<dim> &context, const ParticleSet<dim> &particles);
 
+/// Throws StepFailure (the run stops, exit 3, its last checkpoint kept) if Δt is below
+/// IsphSettings::time_step_floor(): a flow so fast that simulated time would all but stop.
+template <int dim>
+void require_time_step_above_floor(const StepContext<dim> &context, const ParticleSet<dim> &particles, double dt,
+                                   long step, double time);
+
 }  // namespace isph

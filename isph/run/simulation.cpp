@@ -69,10 +69,12 @@ void use_threads(const RunOptions &options) {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// Whether an event scheduled at `next` is due at time t; moves `next` past t by whole intervals.
+/// Whether an event scheduled at `next` is due at time t; moves `next` to the first multiple of the
+/// interval past t in one go (an interval far below Δt skips the multiples a step jumps over).
 bool due(double t, double &next, double interval) {
   if (t < next - 1e-12) return false;
-  while (t >= next - 1e-12) next += interval;
+  next += interval;
+  if (t >= next - 1e-12) next = (std::floor((t + 1e-12) / interval) + 1.0) * interval;
   return true;
 }
 

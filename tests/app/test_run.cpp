@@ -275,6 +275,18 @@ TEST(IsphRun, UnconvergedPressureSolveStopsWithDiagnosis) {
   fs::remove_all(out);
 }
 
+// A Courant number so small that Δt falls below the floor 1e-9 end_time once the water moves: the
+// run stops with exit 3 and the diagnosis rather than freezing simulated time (issue 12, class 3).
+TEST(IsphRun, TimeStepBelowTheFloorStopsWithDiagnosis) {
+  const fs::path out = fresh_directory("run_dt_floor");
+  const CliResult r = run_isph(run_args(out, 0.05, {"--set", "isph.cfl=1e-300"}));
+  EXPECT_EQ(r.code, exit_code::diverged);
+  EXPECT_THAT(r.err, HasSubstr("the time step Δt = "));
+  EXPECT_THAT(r.err, HasSubstr("fell below the floor 1e-9 isph.end_time = 5e-11 s: the fastest fluid particle moves at"));
+  EXPECT_EQ(read_json(out / "summary.json")["status"], "failed");
+  fs::remove_all(out);
+}
+
 TEST(IsphRun, BadRunOptionsExitTwo) {
   EXPECT_EQ(run_isph({"run", dam_break}).code, exit_code::bad_input);  // no -o
   const CliResult r = run_isph({"run", dam_break, "-o", fresh_directory("run_bad").string(), "--set", "isph.cfl=3"});

@@ -193,7 +193,27 @@ TEST(MalformedCase, DomainUpsideDown) {
 
 TEST(MalformedCase, FractionalIntegerKey) {
   expect_case_error(with_line(14, "isph: {particle_spacing: 0.05, end_time: 1.0, ppe: {max_iterations: 2.5}}"),
-                    {14, 69, "isph.ppe.max_iterations", "expected an integer, found '2.5'"});
+                    {14, 69, "isph.ppe.max_iterations", "expected an integer in [1, 100000], found '2.5'"});
+}
+
+// Integers are never cut to 32 bits (issue 12, class 1): each integer key has a range. (More
+// inputs of each class at the command line: tests/app/test_hostile_input.cpp.)
+TEST(MalformedCase, IntegerBeyondItsRangeIsRefusedNotCut) {
+  expect_case_error(with_line(14, "isph: {particle_spacing: 0.05, end_time: 1.0, reorder_interval: 0x100000000}"),
+                    {14, 65, "isph.reorder_interval", "expected an integer in [1, 1000000], found '0x100000000'"});
+  expect_case_error(with_line(11, "  floor: {polyline: [[0, 0], [2, 0]], layers: 4294967300}"),
+                    {11, 47, "walls.floor.layers", "expected an integer in [1, 64], found '4294967300'"});
+}
+
+// No bound of Δt and no interval below the time-step floor 1e-9 end_time (issue 12, class 3): a run
+// that would freeze simulated time or spin in its schedule is refused before it starts.
+TEST(MalformedCase, IntervalsAndTimeStepBoundsBelowTheFloorAreRefused) {
+  expect_case_error(with_line(14, "isph: {particle_spacing: 0.05, end_time: 1.0, output_interval: 1.0e-20}"),
+                    {14, 64, "isph.output_interval", "an interval of 1e-20 s is below the time-step floor 1e-9 isph.end_time = 1e-09 s"});
+  expect_case_error(with_line(14, "isph: {particle_spacing: 0.05, end_time: 1.0, dt_max: 1.0e-300}"),
+                    {14, 55, "isph.dt_max", "Δt_max = '1.0e-300' s is below the time-step floor"});
+  expect_case_error(with_inserted(1, "gravity: [0, -1.0e300]"),
+                    {2, 10, "gravity", "limits Δt to 0.25 (h/|g|)^(1/2) ="});
 }
 
 TEST(MalformedCase, NotABoolean) {

@@ -1,0 +1,87 @@
+// Hostile input at the command line (issue 12): every refusal is one line, names the key (or the
+// option) and the limit, exits 2, and runs nothing. One row per input; the classes of the issue:
+// 1 integers cut to 32 bits, 3 loops that never end, 6 messages that break the one-line promise,
+// 7 output paths.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "isph/app/exit_codes.hpp"
+#include "tests/app/cli_driver.hpp"
+
+namespace isph {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::HasSubstr;
+using testing_support::fresh_directory;
+using testing_support::run_isph;
+
+const std::string dam_break = std::string(ISPH_SOURCE_DIR) + "/cases/dam_break/case.yaml";
+
+struct Hostile {
+  const char *name;
+  std::vector<std::string> args;  ///< after `isph`; OUT stands for a fresh output directory
+  std::string message;            ///< a substring of the one line on stderr
+};
+
+class HostileInput : public testing::TestWithParam<Hostile> {};
+
+TEST_P(HostileInput, IsOneLineExitTwoAndRunsNothing) {
+  const Hostile &h = GetParam();
+  const fs::path out = fresh_directory(std::string("hostile_") + h.name);
+  std::vector<std::string> args = h.args;
+  for (std::string &a : args)
+    if (a == "OUT") a = out.string();
+  const auto r = run_isph(args);
+  EXPECT_EQ(r.code, exit_code::bad_input) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(h.message));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(r.out.empty() || r.out.find("isph run") == std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  fs::remove_all(out);
+}
+
+std::vector<std::string> check(const std::string &set) { return {"check", dam_break, "--set", set}; }
+std::vector<std::string> run(const std::string &set) { return {"run", dam_break, "-o", "OUT", "--set", set}; }
+
+INSTANTIATE_TEST_SUITE_P(
+    Classes, HostileInput,
+    testing::Values(
+        // 1. Integers are range-checked, never cut.
+        Hostile{"reorder_hex", run("isph.reorder_interval=0x100000000"), "isph.reorder_interval: expected an integer in [1, 1000000], found '0x100000000'"},
+        Hostile{"reorder_huge", check("isph.reorder_interval=99999999999999999999999"), "isph.reorder_interval: expected an integer in [1, 1000000]"},
+        Hostile{"reorder_negative", check("isph.reorder_interval=-1"), "isph.reorder_interval: expected an integer in [1, 1000000], found '-1'"},
+        Hostile{"layers_2_32", check("walls.tank.layers=4294967300"), "walls.tank.layers: expected an integer in [1, 64], found '4294967300'"},
+        Hostile{"ppe_iterations", check("isph.ppe.max_iterations=4294967295"), "isph.ppe.max_iterations: expected an integer in [1, 100000]"},
+        Hostile{"refinements", check("reference.global_refinements=40"), "reference.global_refinements: expected an integer in [0, 12], found '40'"},
+        Hostile{"cycles", check("reference.adaptive_cycles=1000"), "reference.adaptive_cycles: expected an integer in [0, 20]"},
+        Hostile{"degree", check("reference.degree=4294967297"), "reference.degree: expected an integer in [1, 4]"},
+        Hostile{"dimension", check("dimension=4294967298"), "dimension: expected an integer in [2, 3]"},
+        // 3. Nothing below the time-step floor 1e-9 end_time.
+        Hostile{"output_interval", run("isph.output_interval=1e-20"), "isph.output_interval: an interval of 1e-20 s is below the time-step floor"},
+        Hostile{"probe_interval", run("isph.probe_interval=1e-20"), "isph.probe_interval: an interval of 1e-20 s is below the time-step floor"},
+        Hostile{"checkpoint_interval", run("isph.checkpoint_interval=1e-20"), "isph.checkpoint_interval: an interval of 1e-20 s is below"},
+        Hostile{"dt_max", run("isph.dt_max=1e-300"), "isph.dt_max: Δt_max = '1e-300' s is below the time-step floor"},
+        Hostile{"gravity", run("gravity=[0, -1e300]"), "gravity: |g| = 1e+300 m/s² limits Δt to 0.25 (h/|g|)^(1/2)"},
+        Hostile{"viscosity", run("fluid.kinematic_viscosity=1e300"), "fluid.kinematic_viscosity: ν limits Δt to 0.125 h²/ν"},
+        // 6. Command-line errors in one line.
+        Hostile{"no_command", {}, "isph: a command is required: check, run, seepage, compare or schemes"},
+        Hostile{"unknown_command", {"chekc", dam_break}, "isph: unknown command 'chekc' (did you mean 'check'?)"},
+        Hostile{"control_characters", {"ru\nn"}, "isph: unknown command 'ru\\x0an' (did you mean 'run'?)"},
+        Hostile{"missing_case", {"run"}, "isph: CASE is required (isph run --help)"},
+        Hostile{"unknown_option", {"check", dam_break, "--bogus"}, "The following argument was not expected: --bogus"},
+        Hostile{"threads_zero", {"run", dam_break, "-o", "OUT", "--threads", "0"}, "--threads: Value 0 not in range 1 to 1024"},
+        Hostile{"huge_list_index", check("walls.tank.polyline.99999999999999999999=[0, 0]"), "walls.tank.polyline.99999999999999999999: expected an index below 4"},
+        // 7. Output paths.
+        Hostile{"empty_output_run", {"run", dam_break, "-o", ""}, "isph run: -o: expected an output directory, found ''"},
+        Hostile{"empty_output_check", {"check", dam_break, "-o", ""}, "isph check: -o: expected an output directory, found ''"},
+        Hostile{"output_is_a_file", {"seepage", std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam/case.yaml", "-o", dam_break},
+                "isph seepage: -o: '" + dam_break + "' exists and is not a directory"}),
+    [](const testing::TestParamInfo<Hostile> &i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace isph
