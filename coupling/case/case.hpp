@@ -240,6 +240,10 @@ struct Case {
   /// entering is exactly q per unit time even when the inlet is not a whole number of spacings long.
   double inflow_speed() const;
 
+  /// The sorted "key.path=value" lines a checkpoint of this case carries and a restart must match
+  /// (coupling/case/restart_identity.hpp).
+  std::vector<std::string> restart_identity;
+
   /// Where a key (concrete dotted path, e.g. "regions.dam.polygon") was given, so that checks
   /// made after loading (particle layout, solver set-up) can point at the file and line.
   std::map<std::string, CaseLocation> locations;

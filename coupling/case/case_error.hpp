@@ -27,7 +27,11 @@ class CaseError : public std::runtime_error {
   std::string message_;
 };
 
-/// "FILE:LINE:COL: key.path: message" (or "FILE: --set k=v: key.path: message").
+/// Text as it may be printed on one line: control characters (a line break, a NUL) as \xNN.
+std::string one_line(const std::string &text);
+
+/// "FILE:LINE:COL: key.path: message" (or "FILE: --set k=v: key.path: message"), on one line
+/// whatever the file, the override or the message hold.
 std::string format_case_error(const CaseLocation &where, const std::string &key_path,
                               const std::string &message);
 

@@ -101,7 +101,8 @@ void Field::fail_at_key(const std::string &message) const {
 
 std::string Field::found() const {
   if (!node_.IsDefined() || node_.IsNull()) return "nothing";
-  if (node_.IsScalar()) return "'" + node_.Scalar() + "'";
+  if (node_.IsScalar())
+    return "'" + (node_.Scalar().size() > 200 ? node_.Scalar().substr(0, 200) + "…" : node_.Scalar()) + "'";
   if (node_.IsMap()) return "a map";
   std::ostringstream s;
   s << "a list of " << node_.size();
@@ -215,8 +216,25 @@ bool Field::boolean() const {
   return v;
 }
 
+namespace {
+/// Whether `s` is well-formed UTF-8 without control characters (names end up in JSON and paths).
+bool is_text(const std::string &s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) return false;
+    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    if (extra < 0 || i + extra >= s.size()) return false;
+    for (int k = 1; k <= extra; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
+    i += 1 + extra;
+  }
+  return true;
+}
+}  // namespace
+
 std::string Field::string() const {
   if (!node_.IsScalar()) fail("expected a string, found " + found());
+  if (!is_text(node_.Scalar())) fail("expected UTF-8 text without control characters, found " + found());
   return node_.Scalar();
 }
 

@@ -12,6 +12,7 @@
 #include "coupling/case/case.hpp"
 #include "coupling/case/case_tree.hpp"
 #include "coupling/case/overrides.hpp"
+#include "coupling/case/restart_identity.hpp"
 
 namespace isph {
 
@@ -107,6 +108,9 @@ Slip read_slip(const Field &f) { return f.choice({"no_slip", "free_slip"}) == "f
 /// Wall and buffer layers: ⌈2h/d_0⌉ is 2–4 (formulation §7); more than this is a mistake.
 constexpr int max_layers = 64;
 
+/// The least porosity accepted (see read_materials).
+constexpr double least_porosity = 0.05;
+
 /// Layers given as an integer, or 0 for auto.
 int read_layers(const Field &f) { return f.defined() ? f.integer(1, max_layers) : 0; }
 
@@ -175,6 +179,11 @@ class CaseReader {
       mat.porosity = porosity.number();
       if (!(mat.porosity > 0.0 && mat.porosity <= 1.0))
         porosity.fail("expected a porosity in (0, 1], found " + porosity.found());
+      // h = ratio (V_0/n)^(1/D) (formulation §7): below 0.05 the support would hold 20 times the
+      // neighbours of clear water, and no granular medium of this model is that dense.
+      if (mat.porosity < least_porosity)
+        porosity.fail("a porosity of " + porosity.found() + " is below " + std::to_string(least_porosity).substr(0, 4) +
+                      ": the smoothing length 1.2 (V_0/n)^(1/D) would exceed 5 d_0");
       mat.d50 = m.get("d50").positive();
       const Field resistance = m.section("resistance");
       mat.closure = find_resistance_closure(resistance.get("closure").choice(closure_names()));
@@ -338,7 +347,12 @@ class CaseReader {
     const Field skeleton = s.get("skeleton_spacing");
     i.skeleton_spacing = skeleton.defined() ? skeleton.positive() : 0.5 * i.particle_spacing;
     i.smoothing_ratio = s.get("smoothing_ratio").positive();
-    i.lattice_origin = s.get("lattice_origin").point();
+    const Field origin = s.get("lattice_origin");
+    i.lattice_origin = origin.point();
+    // Particles sit at origin + (k + ½) d: an origin far from the domain loses the digits of d.
+    if (((i.lattice_origin - c.domain.min).cwiseAbs().array() > 1e6 * i.particle_spacing).any())
+      origin.fail("the lattice origin " + format_point(i.lattice_origin) + " lies more than 10^6 particle spacings from the domain; "
+                  "positions origin + (k + ½) d_0 would lose digits (put it in or next to the domain)");
     i.neighbour_skin = s.get("neighbour_skin").nonnegative();
     i.reorder_interval = s.get("reorder_interval").integer(1, 1000000);
     const Field cfl = s.get("cfl");
@@ -673,7 +687,11 @@ Case load_case_from_text(const std::string &yaml, const std::string &file, const
   source.file = file;
   YAML::Node root;
   try {
-    root = YAML::Load(yaml);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
+    if (documents.size() > 1)
+      throw CaseError(source.locate("", documents[1].Mark()), "",
+                      "a second YAML document; a case file holds one (remove the '---' and what follows, or merge them)");
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::ParserException &e) {
     throw CaseError(source.locate("", e.mark), "", "invalid YAML: " + e.msg);
   }
@@ -682,6 +700,7 @@ Case load_case_from_text(const std::string &yaml, const std::string &file, const
   check_keys_against_schema(source, root);
   Case c = CaseReader(source, root).read();
   c.file = file;
+  c.restart_identity = restart_identity(root);
   c.locations = std::move(source.locations);
   check_all_keys_consumed(source, root);
   return c;

@@ -111,6 +111,7 @@ class LayoutBuilder {
     auto accept = [&](const Vec2 &p) {
       if (auto hit = solid_.find(p)) reaches_into_wall(key, "fluid region '" + region.name + "'", p, *hit);
     };
+    const std::size_t first = layout_.position.size();
     for_lattice_points(region.polygon.bounding_box(), origin, d0, [&](const Vec2 &p, long, long) {
       if (!region.polygon.contains(p)) return;
       for (const Region &z : c_.regions)
@@ -135,6 +136,14 @@ class LayoutBuilder {
           accept(p);
           add(p, ParticleKind::fluid, zone.material, std::sqrt(dx * dy), 0);
         }
+    }
+    // A region that discretises to nothing is a spacing too coarse for it, not an empty run.
+    if (layout_.position.size() == first) {
+      std::ostringstream m;
+      m << "fluid region '" << region.name << "' holds no particle at d_0 = " << d0 << " m (its bounding box is "
+        << region.polygon.bounding_box().extent().x() << " × " << region.polygon.bounding_box().extent().y()
+        << " m); refine isph.particle_spacing or remove the region";
+      c_.fail(key, m.str());
     }
   }
 

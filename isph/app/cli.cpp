@@ -21,19 +21,7 @@ namespace isph {
 
 namespace {
 /// An argument as it may be echoed on one line: control characters as \xNN, cut at 200 characters.
-std::string shown_argument(const std::string &a) {
-  std::string s;
-  for (const unsigned char ch : a.substr(0, 200)) {
-    if (ch < 0x20 || ch == 0x7f) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\x%02x", ch);
-      s += b;
-    } else {
-      s += static_cast<char>(ch);
-    }
-  }
-  return a.size() > 200 ? s + "…" : s;
-}
+std::string shown_argument(const std::string &a) { return one_line(a.size() > 200 ? a.substr(0, 200) + "…" : a); }
 
 std::string join_names(const std::vector<std::string> &names) {
   std::string s;

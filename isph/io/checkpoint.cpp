@@ -1,6 +1,10 @@
 #include "isph/io/checkpoint.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 #include "isph/io/atomic_file.hpp"
 #include "isph/io/hdf5_file.hpp"
@@ -9,7 +13,60 @@
 namespace isph {
 
 namespace {
-const char *const format = "isph-checkpoint-3";  ///< 2: the whole particle field table; 3: open-boundary counts
+/// 2: the whole particle field table; 3: open-boundary counts; 4: the case identity, checked on read.
+const char *const format = "isph-checkpoint-4";
+[[noreturn]] void fail(const std::filesystem::path &file, const std::string &dataset, const std::string &what) {
+  throw std::runtime_error(file.string() + ": " + dataset + ": " + what + " (the checkpoint is damaged; restart from an earlier one or rerun)");
+}
+
+template <typename T>
+void require_finite(const std::filesystem::path &file, const std::string &dataset, const std::vector<T> &values) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    bool finite = true;
+    if constexpr (std::is_floating_point_v<T>) finite = std::isfinite(values[i]);
+    else finite = values[i].allFinite();
+    if (!finite) fail(file, dataset, "entry " + std::to_string(i) + " is not finite");
+  }
+}
+
+/// What the solver relies on, checked before it sees any of it.
+void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
+  if (!std::isfinite(c.time) || c.time < 0.0) fail(file, "time", "expected a finite time >= 0");
+  if (c.step < 0) fail(file, "step", "expected a step count >= 0");
+  for (const char *name : {"next_output", "next_probe", "next_checkpoint"}) {
+    const double v = std::string(name) == "next_output" ? c.next_output
+                     : std::string(name) == "next_probe" ? c.next_probe
+                                                          : c.next_checkpoint;
+    if (!std::isfinite(v) || v < c.time - 1e-9) fail(file, name, "expected a finite time not before the checkpoint's");
+  }
+  const ParticleSet<2> &p = c.particles;
+  std::uint64_t largest_id = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto kind = static_cast<unsigned>(p.kind[i]);
+    if (kind > static_cast<unsigned>(ParticleKind::buffer)) fail(file, "kind", "particle " + std::to_string(i) + " has kind " + std::to_string(kind));
+    largest_id = std::max(largest_id, p.id[i]);
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    if (!(p.volume[i] > 0.0) || !std::isfinite(p.volume[i])) fail(file, "volume", "particle " + std::to_string(i) + " has no positive finite volume");
+    if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i])) fail(file, "mass", "particle " + std::to_string(i) + " has no positive finite mass");
+    if (!(p.volume_fraction[i] > 0.0 && p.volume_fraction[i] <= 1.0))
+      fail(file, "volume_fraction", "particle " + std::to_string(i) + " has φ outside (0, 1]");
+  }
+  require_finite(file, "position", p.position);
+  require_finite(file, "velocity", p.velocity);
+  require_finite(file, "pressure", p.pressure);
+  if (p.size() && largest_id >= c.next_id) fail(file, "next_id", "a particle already has id " + std::to_string(largest_id));
+  const CsrMatrix &m = c.linear_solver.setup_matrix;
+  if (m.rows < 0 || (m.rows > 0 && m.row_offsets.size() != static_cast<std::size_t>(m.rows) + 1) || (m.rows == 0 && m.row_offsets.size() > 1) ||
+      (m.rows && (m.row_offsets.front() != 0 || static_cast<std::size_t>(m.row_offsets.back()) != m.columns.size())))
+    fail(file, "solver_row_offsets", "not the row offsets of a " + std::to_string(m.rows) + "-row matrix");
+  for (std::size_t r = 0; r + 1 < m.row_offsets.size(); ++r)
+    if (m.row_offsets[r + 1] < m.row_offsets[r]) fail(file, "solver_row_offsets", "decrease at row " + std::to_string(r));
+  for (const auto col : m.columns)
+    if (col < 0 || col >= m.rows) fail(file, "solver_columns", "column " + std::to_string(col) + " outside the matrix");
+  if (m.values.size() != m.columns.size()) fail(file, "solver_values", "not one value per column index");
+  require_finite(file, "solver_values", m.values);
+}
+
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c) {
@@ -17,6 +74,9 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
     Hdf5File f(temporary, Hdf5File::Mode::create);
     f.set_attribute("format", std::string(format));
     f.set_attribute("case", c.case_name);
+    std::string identity;
+    for (const std::string &line : c.case_identity) identity += line + "\n";
+    f.set_attribute("case_identity", identity);
     f.set_attribute("time", c.time);
     f.set_attribute("step", static_cast<std::int64_t>(c.step));
     f.set_attribute("next_output", c.next_output);
@@ -70,6 +130,8 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
     throw std::runtime_error(file.string() + ": not an isph checkpoint of format " + format);
   RunCheckpoint c;
   c.case_name = f.attribute_string("case");
+  std::istringstream identity(f.attribute_string("case_identity"));
+  for (std::string line; std::getline(identity, line);) c.case_identity.push_back(line);
   c.time = f.attribute_double("time");
   c.step = f.attribute_int("step");
   c.next_output = f.attribute_double("next_output");
@@ -112,8 +174,11 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   for (std::size_t k = 0; std::getline(names, name) && k < times.size(); ++k) c.snapshots.push_back({name, times[k], counts[k]});
   const std::size_t columns = static_cast<std::size_t>(f.attribute_int("probe_columns"));
   f.read("probe_rows", buffer, cols);
+  if (columns == 0 || buffer.size() % columns != 0) fail(file, "probe_rows", std::to_string(buffer.size()) + " values are not rows of " + std::to_string(columns));
   for (std::size_t k = 0; k + columns <= buffer.size(); k += columns)
     c.probe_rows.emplace_back(buffer.begin() + k, buffer.begin() + k + columns);
+  if (counts.size() != times.size()) fail(file, "snapshot_counts", "the snapshot records do not match their times");
+  check_contents(file, c);
   return c;
 }
 

@@ -13,6 +13,7 @@ namespace isph {
 
 struct RunCheckpoint {
   std::string case_name;
+  std::vector<std::string> case_identity;  ///< Case::restart_identity of the run that wrote it
   ParticleSet<2> particles;  ///< every field of the table
   // solver
   double time = 0.0;
@@ -31,6 +32,9 @@ struct RunCheckpoint {
 };
 
 void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c);
+/// Reads a checkpoint and checks every dataset before anything uses it: sizes, particle kinds,
+/// finite values, positive volumes and masses, the CSR structure of the stored PPE matrix, the
+/// snapshot and probe records. Throws std::runtime_error "FILE: DATASET: what is wrong".
 RunCheckpoint read_checkpoint(const std::filesystem::path &file);
 
 }  // namespace isph

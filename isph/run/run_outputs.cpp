@@ -83,6 +83,7 @@ void RunOutputs::write_checkpoint(const IsphSolver<2> &solver, double wall_secon
   const IsphSolver<2>::Checkpoint c = solver.checkpoint();
   RunCheckpoint out = state_;
   out.case_name = case_.name;
+  out.case_identity = case_.restart_identity;
   out.particles = solver.particles();
   out.time = c.time;
   out.step = c.step;

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "coupling/case/restart_identity.hpp"
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/diagnostics/volumes.hpp"
 #include "isph/io/checkpoint.hpp"
@@ -134,6 +135,14 @@ class Run {
     if (state_.case_name != case_.name)
       case_.fail("name", "the checkpoint " + options_.restart->string() + " belongs to case '" + state_.case_name +
                              "', not to '" + case_.name + "'");
+    if (const auto d = first_difference(state_.case_identity, case_.restart_identity)) {
+      std::string free;
+      for (const std::string &k : restart_free_keys()) free += (free.empty() ? "" : ", ") + k + (k.back() == '.' ? "*" : "");
+      case_.fail(d->key, "the checkpoint " + options_.restart->string() + " was written with " + d->key + " = " +
+                             (d->checkpoint_value.empty() ? "(not set)" : d->checkpoint_value) + ", this case has " +
+                             (d->case_value.empty() ? "(not set)" : d->case_value) +
+                             "; a restart continues the same case (only " + free + " may change)");
+    }
     return std::move(state_.particles);
   }
 

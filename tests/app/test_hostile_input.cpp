@@ -68,6 +68,12 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"dt_max", run("isph.dt_max=1e-300"), "isph.dt_max: Δt_max = '1e-300' s is below the time-step floor"},
         Hostile{"gravity", run("gravity=[0, -1e300]"), "gravity: |g| = 1e+300 m/s² limits Δt to 0.25 (h/|g|)^(1/2)"},
         Hostile{"viscosity", run("fluid.kinematic_viscosity=1e300"), "fluid.kinematic_viscosity: ν limits Δt to 0.125 h²/ν"},
+        // 5. Cases that discretise to nothing or to garbage.
+        Hostile{"spacing_above_the_water", check("isph.particle_spacing=0.5"), "regions.column.polygon: fluid region 'column' holds no particle at d_0 = 0.5 m"},
+        Hostile{"lattice_origin_far", check("isph.lattice_origin=[1e15, 0]"), "isph.lattice_origin: the lattice origin (1e+15, 0) lies more than 10^6 particle spacings from the domain"},
+        Hostile{"lattice_origin_huge", check("isph.lattice_origin=[1e300, 1e300]"), "isph.lattice_origin: the lattice origin"},
+        Hostile{"porosity_tiny", {"check", std::string(ISPH_SOURCE_DIR) + "/cases/liu1999_porous_dam_break/case.yaml", "--set", "materials.crushed_rock.porosity=1e-300"},
+                "materials.crushed_rock.porosity: a porosity of '1e-300' is below 0.05"},
         // 6. Command-line errors in one line.
         Hostile{"no_command", {}, "isph: a command is required: check, run, seepage, compare or schemes"},
         Hostile{"unknown_command", {"chekc", dam_break}, "isph: unknown command 'chekc' (did you mean 'check'?)"},
@@ -82,6 +88,28 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"output_is_a_file", {"seepage", std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam/case.yaml", "-o", dam_break},
                 "isph seepage: -o: '" + dam_break + "' exists and is not a directory"}),
     [](const testing::TestParamInfo<Hostile> &i) { return std::string(i.param.name); });
+
+// Case files that are not one clean document: a second YAML document, a name that is not UTF-8,
+// control characters in an override — each one line naming where.
+TEST(HostileCaseFiles, AreOneLineExitTwo) {
+  const fs::path dir = fresh_directory("hostile_files");
+  fs::create_directories(dir);
+  std::ifstream in(dam_break);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::ofstream(dir / "two.yaml") << text << "---\nname: second\n";
+  std::ofstream(dir / "latin1.yaml") << "name: caf\xe9\n" << text.substr(text.find('\n', text.find("name:")) + 1);
+  const auto expect = [&](const std::vector<std::string> &args, const std::string &message) {
+    const auto r = run_isph(args);
+    EXPECT_EQ(r.code, exit_code::bad_input) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(message));
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  };
+  expect({"check", (dir / "two.yaml").string()}, "a second YAML document; a case file holds one");
+  expect({"check", (dir / "latin1.yaml").string()}, "latin1.yaml:1:7: name: expected UTF-8 text without control characters");
+  expect({"check", dam_break, "--set", std::string("name=a\x01" "b")}, "\\x01");
+  expect({"check", dam_break, "--set", "name=\"two\\nlines\""}, "name: expected UTF-8 text without control characters");
+  fs::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace isph

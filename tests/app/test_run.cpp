@@ -1,4 +1,5 @@
 // `isph run` end to end: outputs, restart bit-identity, and clean failure (exit 3).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -187,6 +188,63 @@ TEST(IsphRun, RestartWithOtherProbesIsRefused) {
   EXPECT_EQ(r.code, exit_code::bad_input);
   EXPECT_THAT(r.err, testing::MatchesRegex(".*: probes: the checkpoint .* has 7 probe columns, this case 8; restart with "
                                            "the probes it was run with\n"));
+}
+
+// A checkpoint carries the case it belongs to (issue 12, class 4): a restart at another spacing or
+// under another name is refused naming the key; one that only runs further is not.
+TEST(IsphRun, RestartOfAnotherSpacingOrNameIsRefused) {
+  const fs::path first = fresh_directory("identity_first"), second = fresh_directory("identity_second");
+  ASSERT_EQ(run_isph(run_args(first, 0.03)).code, exit_code::ok);
+  const std::string checkpoint = (first / "checkpoint.h5").string();
+  const CliResult spacing = run_isph(run_args(second, 0.06, {"--restart", checkpoint, "--set", "isph.particle_spacing=0.01"}));
+  EXPECT_EQ(spacing.code, exit_code::bad_input);
+  EXPECT_THAT(spacing.err, testing::MatchesRegex(".*: isph.particle_spacing: the checkpoint .*checkpoint.h5 was written with "
+                                                 "isph.particle_spacing = 0.0073.*, this case has 0.01; a restart continues "
+                                                 "the same case \\(only .*isph.end_time.* may change\\)\n"));
+  const CliResult renamed = run_isph(run_args(second, 0.06, {"--restart", checkpoint, "--set", "name=other"}));
+  EXPECT_EQ(renamed.code, exit_code::bad_input);
+  EXPECT_THAT(renamed.err, HasSubstr(": name: the checkpoint"));
+  const CliResult further = run_isph(run_args(second, 0.06, {"--restart", checkpoint, "--set", "isph.steady_state.window=5"}));
+  EXPECT_EQ(further.code, exit_code::ok) << further.err;
+  for (const fs::path &d : {first, second}) fs::remove_all(d);
+}
+
+// Every dataset is checked before the solver sees it: a damaged checkpoint is one line naming the
+// file and the dataset, exit 1, never a crash inside the solver or hypre.
+TEST(IsphRun, DamagedCheckpointIsRefusedNamingTheDataset) {
+  const fs::path out = fresh_directory("damaged_checkpoint");
+  ASSERT_EQ(run_isph(run_args(out, 0.03)).code, exit_code::ok);
+  const RunCheckpoint good = read_checkpoint(out / "checkpoint.h5");
+  ASSERT_GT(good.linear_solver.setup_matrix.rows, 0);
+  std::size_t fluid = 0;
+  while (good.particles.kind[fluid] != ParticleKind::fluid) ++fluid;
+  const fs::path damaged = out / "damaged.h5";
+  const auto expect_refused = [&](const std::string &dataset, auto damage) {
+    RunCheckpoint c = good;
+    damage(c);
+    write_checkpoint(damaged, c);
+    try {
+      read_checkpoint(damaged);
+      ADD_FAILURE() << dataset << ": the damage was not found";
+    } catch (const std::runtime_error &e) {
+      EXPECT_THAT(std::string(e.what()), testing::StartsWith(damaged.string() + ": " + dataset + ": ")) << e.what();
+    }
+  };
+  expect_refused("kind", [](RunCheckpoint &c) { c.particles.kind[0] = static_cast<ParticleKind>(200); });
+  expect_refused("time", [](RunCheckpoint &c) { c.time = NAN; });
+  expect_refused("volume", [&](RunCheckpoint &c) { c.particles.volume[fluid] = 0.0; });
+  expect_refused("volume_fraction", [&](RunCheckpoint &c) { c.particles.volume_fraction[fluid] = 200.0; });
+  expect_refused("position", [](RunCheckpoint &c) { c.particles.position[3].x() = INFINITY; });
+  expect_refused("next_id", [](RunCheckpoint &c) { c.next_id = 0; });
+  expect_refused("solver_columns", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.columns[0] = 1 << 30; });
+  expect_refused("solver_row_offsets", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.row_offsets[1] = -5; });
+  expect_refused("solver_values", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.values[0] = NAN; });
+  expect_refused("next_probe", [](RunCheckpoint &c) { c.next_probe = -1.0; });
+  const CliResult r = run_isph(run_args(fresh_directory("damaged_restart"), 0.06, {"--restart", damaged.string()}));
+  EXPECT_EQ(r.code, exit_code::failure);
+  EXPECT_THAT(r.err, HasSubstr("damaged.h5: next_probe: expected a finite time not before the checkpoint's"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  fs::remove_all(out);
 }
 
 // Respawned buffer particles start one buffer depth upstream: a domain that ends between the last
