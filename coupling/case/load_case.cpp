@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "coupling/case/case.hpp"
 #include "coupling/case/case_tree.hpp"
@@ -642,10 +643,9 @@ class CaseReader {
     bound << " the time-step floor 1e-9 isph.end_time = " << floor << " s (a run of more than 10^9 steps)";
     const Field s = root_.section("isph");
     if (c.isph.dt_max < floor) s.get("dt_max").fail("Δt_max = " + s.get("dt_max").found() + " s is below" + bound.str());
-    for (const char *key : {"output_interval", "probe_interval", "checkpoint_interval"}) {
-      const double interval = std::string(key) == "output_interval" ? c.isph.output_interval
-                              : std::string(key) == "probe_interval" ? c.isph.probe_interval
-                                                                     : c.isph.checkpoint_interval;
+    for (const auto &[key, interval] : {std::pair<const char *, double>{"output_interval", c.isph.output_interval},
+                                        {"probe_interval", c.isph.probe_interval},
+                                        {"checkpoint_interval", c.isph.checkpoint_interval}}) {
       if (interval < floor) {
         std::ostringstream m;
         m << "an interval of " << interval << " s is below" << bound.str();

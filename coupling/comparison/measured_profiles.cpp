@@ -5,25 +5,14 @@
 #include <limits>
 #include <sstream>
 
+#include "coupling/case/case_error.hpp"
+
 namespace isph {
 
 namespace {
 
-/// The line as the message shows it: control characters escaped, at most 60 characters.
-std::string shown(const std::string &line) {
-  std::string s;
-  for (const char ch : line) {
-    if (s.size() >= 60) return s + "…";
-    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\x%02x", static_cast<unsigned char>(ch));
-      s += b;
-    } else {
-      s += ch;
-    }
-  }
-  return s;
-}
+/// The line as the message shows it: on one line, at most 60 characters.
+std::string shown(const std::string &line) { return line.size() > 60 ? one_line(line.substr(0, 60)) + "…" : one_line(line); }
 
 std::string number(double v) {
   std::ostringstream s;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 #include <type_traits>
 
@@ -33,10 +34,9 @@ void require_finite(const std::filesystem::path &file, const std::string &datase
 void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
   if (!std::isfinite(c.time) || c.time < 0.0) fail(file, "time", "expected a finite time >= 0");
   if (c.step < 0) fail(file, "step", "expected a step count >= 0");
-  for (const char *name : {"next_output", "next_probe", "next_checkpoint"}) {
-    const double v = std::string(name) == "next_output" ? c.next_output
-                     : std::string(name) == "next_probe" ? c.next_probe
-                                                          : c.next_checkpoint;
+  for (const auto &[name, v] : {std::pair<const char *, double>{"next_output", c.next_output},
+                                {"next_probe", c.next_probe},
+                                {"next_checkpoint", c.next_checkpoint}}) {
     if (!std::isfinite(v) || v < c.time - 1e-9) fail(file, name, "expected a finite time not before the checkpoint's");
   }
   const ParticleSet<2> &p = c.particles;
