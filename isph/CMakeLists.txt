@@ -52,10 +52,10 @@ target_link_libraries(isph_run PUBLIC isph_solver isph_setup isph_io nlohmann_js
 # The command line; `isph seepage` through the deal.II-free reference/seepage.hpp.
 add_library(isph_app app/cli.cpp app/check_command.cpp app/run_command.cpp app/schemes_command.cpp
             app/setup_report.cpp app/seepage_command.cpp app/compare_command.cpp app/compare_variants.cpp
-            app/compare_profiles.cpp)
+            app/compare_profiles.cpp app/case_budget.cpp)
 target_include_directories(isph_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(isph_app PUBLIC isph_run isph_setup isph_io nlohmann_json::nlohmann_json
-                      PRIVATE isph_build_info CLI11::CLI11 isph_reference isph_comparison)
+                      PRIVATE isph_build_info CLI11::CLI11 isph_reference isph_comparison isph_resource_estimate)
 target_compile_definitions(isph_app PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(isph app/main.cpp)

@@ -43,7 +43,7 @@ isph_test(test_porous
 isph_test(test_isph
   SOURCES io/test_snapshot.cpp app/test_cli.cpp app/test_run.cpp app/test_rockfill_dam.cpp app/test_liu_profiles.cpp
           app/test_hostile_input.cpp
-  LIBRARIES isph_app isph_comparison)
+  LIBRARIES isph_app isph_comparison HDF5::HDF5 MPI::MPI_C)
 
 isph_test(test_reference
   SOURCES reference/test_zone_triangulation.cpp reference/test_constitutive.cpp reference/test_seepage.cpp
@@ -59,3 +59,8 @@ add_test(NAME cli.check_rockfill_dam_h5py
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_output_h5py.py
                  $<TARGET_FILE:isph> ${PROJECT_SOURCE_DIR}/cases/rockfill_dam/case.yaml
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_check_rockfill_dam)
+# Ctrl-C and SIGTERM sent to the binary: a run stops with a whole checkpoint, a solve leaves nothing.
+add_test(NAME cli.signals
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_signals.py
+                 $<TARGET_FILE:isph> ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/cli_signals)
+

@@ -4,16 +4,28 @@
 
 namespace isph {
 
+std::size_t utf8_sequence_length(const std::string &text, std::size_t i) {
+  const auto c = static_cast<unsigned char>(text[i]);
+  const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+  if (extra < 0 || i + extra >= text.size()) return 0;
+  for (int k = 1; k <= extra; ++k)
+    if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return 0;
+  return static_cast<std::size_t>(1 + extra);
+}
+
 std::string one_line(const std::string &text) {
   std::string s;
-  for (const char c : text) {
-    const auto ch = static_cast<unsigned char>(c);
-    if (ch < 0x20 || ch == 0x7f) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto ch = static_cast<unsigned char>(text[i]);
+    const std::size_t n = utf8_sequence_length(text, i);
+    if (n == 0 || ch < 0x20 || ch == 0x7f) {
       char b[8];
       std::snprintf(b, sizeof b, "\\x%02x", ch);
       s += b;
+      ++i;
     } else {
-      s += c;
+      s.append(text, i, n);
+      i += n;
     }
   }
   return s;

@@ -27,7 +27,11 @@ class CaseError : public std::runtime_error {
   std::string message_;
 };
 
-/// Text as it may be printed on one line: control characters (a line break, a NUL) as \xNN.
+/// The length of the well-formed UTF-8 sequence that starts at text[i], or 0 if none does.
+std::size_t utf8_sequence_length(const std::string &text, std::size_t i);
+
+/// Text as it may be printed on one line: control characters (a line break, a NUL) and bytes
+/// that are not UTF-8 as \xNN.
 std::string one_line(const std::string &text);
 
 /// "FILE:LINE:COL: key.path: message" (or "FILE: --set k=v: key.path: message"), on one line

@@ -69,11 +69,13 @@ std::string did_you_mean(const std::string &word, const std::vector<std::string>
 
 CaseLocation CaseSource::locate(const std::string &path, const YAML::Mark &mark) const {
   CaseLocation where{file, 0, 0, {}};
+  std::size_t longest = 0;  // the innermost override holding the path speaks for it
   for (const auto &[overridden, text] : overrides)
-    if (is_prefix_path(overridden, path)) {
+    if (is_prefix_path(overridden, path) && overridden.size() >= longest) {
       where.override_text = text;
-      return where;
+      longest = overridden.size();
     }
+  if (!where.override_text.empty()) return where;
   if (!mark.is_null()) {
     where.line = mark.line + 1;
     where.column = mark.column + 1;
@@ -155,6 +157,9 @@ Field Field::get(std::string_view key) const {
 std::vector<Field> Field::entries() const {
   std::vector<Field> out;
   if (!node_.IsMap()) return out;
+  if (node_.size() > max_entries)
+    fail("expected at most " + std::to_string(max_entries) + " entries, found " + std::to_string(node_.size()) +
+         " (the limit of a case; merge entries that share their settings)");
   for (const auto &entry : node_) {
     // Names become key-path components (`--set regions.dam.polygon=...`): no dots or spaces.
     const std::string &name = entry.first.Scalar();
@@ -221,12 +226,9 @@ namespace {
 bool is_text(const std::string &s) {
   for (std::size_t i = 0; i < s.size();) {
     const auto c = static_cast<unsigned char>(s[i]);
-    if (c < 0x20 || c == 0x7f) return false;
-    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
-    if (extra < 0 || i + extra >= s.size()) return false;
-    for (int k = 1; k <= extra; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
-    i += 1 + extra;
+    const std::size_t n = utf8_sequence_length(s, i);
+    if (n == 0 || c < 0x20 || c == 0x7f) return false;
+    i += n;
   }
   return true;
 }
@@ -259,6 +261,9 @@ std::vector<Vec2> Field::points(std::size_t min_count) const {
     fail("expected a list of points [[x, y], ...], found " + found());
   if (node_.size() < min_count)
     fail("expected at least " + std::to_string(min_count) + " points, found " + std::to_string(node_.size()));
+  if (node_.size() > max_points)
+    fail("expected at most " + std::to_string(max_points) + " points, found " + std::to_string(node_.size()) +
+         " (the limit of a case: simplicity is checked for every pair of edges)");
   std::vector<Vec2> out;
   for (std::size_t i = 0; i < node_.size(); ++i) out.push_back(element(i).point());
   return out;

@@ -25,7 +25,8 @@ namespace isph {
 struct CaseSource {
   const CaseSchema *schema = nullptr;
   std::string file;
-  std::map<std::string, std::string> overrides;  ///< concrete key path → "path=value"
+  /// concrete key path (or the section an override created) → "path=value"
+  std::map<std::string, std::string> overrides;
   std::set<std::string> consumed;                ///< concrete leaf paths the loader has read
   std::map<std::string, CaseLocation> locations; ///< where each read key was given
 
@@ -51,7 +52,11 @@ class Field {
   Field get(std::string_view key) const;
   /// The child map `key` (possibly undefined), for reading nested keys.
   Field section(std::string_view key) const;
-  /// The entries of a map of user-chosen names, in file order.
+  /// Size limits of a case: validation compares every pair of regions and every pair of a
+  /// polygon's edges, so these keep `isph check` under a second (docs/hostile-input.md).
+  static constexpr std::size_t max_entries = 256;
+  static constexpr std::size_t max_points = 4096;
+  /// The entries of a map of user-chosen names, in file order (at most max_entries).
   std::vector<Field> entries() const;
 
   // Conversions of this leaf; each fails with "expected ..., found ...".
@@ -65,6 +70,7 @@ class Field {
   std::string string() const;
   std::string choice(const std::vector<std::string> &options) const;
   Vec2 point() const;
+  /// At least min_count and at most max_points points.
   std::vector<Vec2> points(std::size_t min_count) const;
   /// A point of the list by index, for errors that concern one vertex.
   Field element(std::size_t index) const;

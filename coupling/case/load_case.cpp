@@ -14,6 +14,7 @@
 #include "coupling/case/case_tree.hpp"
 #include "coupling/case/overrides.hpp"
 #include "coupling/case/restart_identity.hpp"
+#include "coupling/case/yaml_restrictions.hpp"
 
 namespace isph {
 
@@ -278,8 +279,19 @@ class CaseReader {
                std::to_string(c.domain.max.x()) + "), found " + x.found());
       c.boundaries.outflow = Outflow{value};
     }
-    if (const Field level = b.get("reservoir_level"); level.defined()) c.boundaries.reservoir_level = level.nonnegative();
-    c.boundaries.tailwater_level = b.get("tailwater_level").nonnegative();
+    // A level is the elevation of still water against the domain: above its top there is no water to stand.
+    const auto level_in_domain = [&](const Field &level) {
+      const double value = level.nonnegative();
+      if (value > c.domain.max.y()) {
+        std::ostringstream m;
+        m << "the level " << value << " m lies above the top of the domain (y = " << c.domain.max.y()
+          << " m); raise domain.max or lower the level";
+        level.fail(m.str());
+      }
+      return value;
+    };
+    if (const Field level = b.get("reservoir_level"); level.defined()) c.boundaries.reservoir_level = level_in_domain(level);
+    c.boundaries.tailwater_level = level_in_domain(b.get("tailwater_level"));
   }
 
   void read_probes(Case &c) {
@@ -670,12 +682,25 @@ class CaseReader {
   Field root_;
 };
 
+/// A case file is a few kilobytes; this bounds what a device or a wrong path can make us read.
+constexpr std::uintmax_t max_case_file_bytes = 4u << 20;
+
 std::string read_file(const std::string &file) {
+  const auto refuse = [&](const std::string &why) { throw CaseError({file, 0, 0, {}}, "", why); };
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(file, ec);
+  if (ec) refuse("cannot read the case file: " + ec.message());
+  if (std::filesystem::is_directory(status)) refuse("is a directory, not a case file (give the case.yaml inside it)");
+  if (!std::filesystem::is_regular_file(status)) refuse("is not a regular file; a case is a YAML file");
+  if (std::filesystem::file_size(file, ec) > max_case_file_bytes)
+    refuse("is larger than " + std::to_string(max_case_file_bytes >> 20) + " MiB; a case file is a few kilobytes (data tables are separate files)");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw CaseError({file, 0, 0, {}}, "", std::string("cannot read the case file: ") + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  if (!in) refuse(std::string("cannot read the case file: ") + std::strerror(errno));
+  std::string text(max_case_file_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > max_case_file_bytes) refuse("grew beyond " + std::to_string(max_case_file_bytes >> 20) + " MiB while being read");
+  return text;
 }
 
 }  // namespace
@@ -686,6 +711,7 @@ Case load_case_from_text(const std::string &yaml, const std::string &file, const
   source.schema = &schema;
   source.file = file;
   YAML::Node root;
+  check_yaml_restrictions(yaml, source);
   try {
     const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
     if (documents.size() > 1)

@@ -48,7 +48,7 @@ void apply_override(YAML::Node &root, const std::string &text, CaseSource &sourc
   // overwrite the tree (yaml-cpp reference semantics).
   YAML::Node current;
   current.reset(root);
-  std::string walked;
+  std::string walked, created;  // created: the outermost section this override brings into being
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     walked += (i ? "." : "") + parts[i];
     YAML::Node next;
@@ -64,6 +64,7 @@ void apply_override(YAML::Node &root, const std::string &text, CaseSource &sourc
       if (!next.IsDefined()) {
         current[parts[i]] = YAML::Node(YAML::NodeType::Map);
         next.reset(current[parts[i]]);
+        if (created.empty()) created = walked;
       }
     } else {
       throw CaseError(where, walked, "cannot set a key inside a value");
@@ -80,7 +81,8 @@ void apply_override(YAML::Node &root, const std::string &text, CaseSource &sourc
   } else {
     throw CaseError(where, path, "cannot set a key inside a value");
   }
-  source.overrides[path] = text;
+  // What is missing or wrong inside a section the override created is the override's doing.
+  source.overrides[created.empty() ? path : created] = text;
 }
 
 }  // namespace isph

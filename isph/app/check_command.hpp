@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@ struct CheckOptions {
   std::string case_file;
   std::vector<std::string> overrides;
   std::string output_directory;  ///< empty: validate and print only
+  std::uint64_t max_memory = 0;  ///< bytes (0: default_memory_budget)
 };
 
 /// `isph check`: validates the case, prints the derived set-up and, with an output directory,

@@ -30,12 +30,16 @@ std::string join_names(const std::vector<std::string> &names) {
 }
 
 /// The options every case subcommand takes.
-void add_case_options(CLI::App &command, std::string &case_file, std::vector<std::string> &overrides) {
+void add_case_options(CLI::App &command, std::string &case_file, std::vector<std::string> &overrides,
+                      std::uint64_t &max_memory) {
   command.add_option("CASE", case_file, "case file (YAML, see docs/case-format.md)")->required();
   command.add_option("--set", overrides, "override a case key before validation: key.path=value (repeatable)")
       ->type_size(1)
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
+  command.add_option("--max-memory", max_memory, "refuse a case estimated to need more (e.g. 4GB, 512MB; default 80 % of the machine's)")
+      ->transform(CLI::AsSizeValue(true))
+      ->type_name("SIZE");
 }
 }  // namespace
 
@@ -48,14 +52,14 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
 
   CheckOptions check;
   CLI::App *check_command = app.add_subcommand("check", "validate a case, print its derived set-up, write the initial particles");
-  add_case_options(*check_command, check.case_file, check.overrides);
+  add_case_options(*check_command, check.case_file, check.overrides, check.max_memory);
   check_command->add_option("-o,--output", check.output_directory, "write OUT/initial.h5, OUT/initial.xdmf, OUT/setup.json")
       ->type_name("OUT");
 
   RunCommandOptions run;
   std::string run_output, run_restart;
   CLI::App *run_command = app.add_subcommand("run", "run the ISPH simulation of a case");
-  add_case_options(*run_command, run.case_file, run.overrides);
+  add_case_options(*run_command, run.case_file, run.overrides, run.max_memory);
   run_command->add_option("-o,--output", run_output, "output directory (snapshots, probes.csv, checkpoint, summary.json)")
       ->required()
       ->type_name("OUT");
@@ -66,7 +70,7 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
   SeepageOptions seepage;
   CLI::App *seepage_command =
       app.add_subcommand("seepage", "solve the steady Darcy-Forchheimer seepage of a case with the deal.II continuum reference");
-  add_case_options(*seepage_command, seepage.case_file, seepage.overrides);
+  add_case_options(*seepage_command, seepage.case_file, seepage.overrides, seepage.max_memory);
   seepage_command
       ->add_option("-o,--output", seepage.output_directory,
                    "write OUT/seepage.vtu, OUT/probes.csv, OUT/phreatic_line.csv, OUT/summary.json")
@@ -79,7 +83,7 @@ int isph_main(int argc, const char *const *argv, std::ostream &out, std::ostream
       "compare",
       "run the particle solver on a case and compare it with the FE reference, or with the measured profiles of its "
       "`measured` section (OUT/report.md)");
-  add_case_options(*compare_command, compare.case_file, compare.overrides);
+  add_case_options(*compare_command, compare.case_file, compare.overrides, compare.max_memory);
   compare_command->add_option("-o,--output", compare.output_directory, "write OUT/report.md, the tables, the plots and the runs")
       ->required()
       ->type_name("OUT");

@@ -1,3 +1,4 @@
+#include "isph/app/case_budget.hpp"
 #include "isph/app/compare_command.hpp"
 
 #include <cmath>
@@ -69,7 +70,7 @@ int compare_with_continuum(const CompareOptions &options, std::ostream &out, std
   std::vector<SeepageComparison> results;
   std::string name, description;  // of the case, for the report
   for (const CompareVariant &v : variants) {
-    const Case c = load_case(options.case_file, v.overrides);
+    const Case c = load_case_within_budget(options.case_file, v.overrides, options.max_memory, SolverUse::both);
     if (name.empty()) name = c.name, description = c.description;
     fs::create_directories(v.directory);
     out << "compare " << variant_tag(c, v) << ": the FE reference\n";
@@ -127,7 +128,7 @@ int compare_with_continuum(const CompareOptions &options, std::ostream &out, std
 }  // namespace
 
 int run_compare(const CompareOptions &options, std::ostream &out, std::ostream &err) {
-  const Case c = load_case(options.case_file, compare_variants(options).front().overrides);
+  const Case c = load_case_within_budget(options.case_file, compare_variants(options).front().overrides, options.max_memory, SolverUse::both);
   if (!c.measured && !c.boundaries.inflow && !c.boundaries.reservoir_level)
     c.fail("boundaries", "nothing to compare with: isph compare needs the FE reference (boundaries.inflow or "
                          "boundaries.reservoir_level) or measured data (measured.profiles)");

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 // `isph compare`: the particle solver against the continuum reference on one case
 // (coupling/comparison/seepage_comparison.hpp), or on a study of `--set` variants.
 #include <optional>
@@ -17,6 +18,7 @@ struct CompareOptions {
   double tolerance = 0.05;                   ///< of H1, for the verdict
   int threads = 0;
   double progress_seconds = 10.0;
+  std::uint64_t max_memory = 0;  ///< bytes (0: default_memory_budget)
 };
 
 /// Solves the reference, runs (or reuses) the particle run, and writes OUT/compare.csv, the profile,

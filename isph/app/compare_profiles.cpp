@@ -1,3 +1,4 @@
+#include "isph/app/case_budget.hpp"
 #include "isph/app/compare_profiles.hpp"
 
 #include <cmath>
@@ -79,7 +80,7 @@ int compare_with_measured(const CompareOptions &options, std::ostream &out, std:
   std::vector<Case> cases;
   std::vector<std::vector<MeasuredProfile>> data;
   for (const CompareVariant &v : variants) {
-    cases.push_back(load_case(options.case_file, v.overrides));
+    cases.push_back(load_case_for_run(options.case_file, v.overrides, options.max_memory));
     if (!cases.back().measured) cases.back().fail("measured", "this variant has no measured profiles to compare with");
     if (!options.run_directory) require_snapshots_at_data_times(cases.back());
     data.push_back(read_measured_profiles(*cases.back().measured));

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@ struct RunCommandOptions {
   std::string case_file;
   std::vector<std::string> overrides;
   RunOptions run;
+  std::uint64_t max_memory = 0;  ///< bytes (0: default_memory_budget)
 };
 
 /// `isph run`: validates the case, refuses physics the particle solver does not implement yet, and

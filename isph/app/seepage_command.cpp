@@ -1,3 +1,4 @@
+#include "isph/app/case_budget.hpp"
 #include "isph/app/seepage_command.hpp"
 
 #include <cmath>
@@ -134,6 +135,7 @@ nlohmann::json summary_json(const Case &c, const reference::Seepage &seepage) {
 
 void write_seepage_results(const Case &c, const reference::Seepage &seepage, const std::filesystem::path &dir) {
   std::filesystem::create_directories(dir);
+  remove_stale_temporaries(dir);
   write_atomically(dir / "seepage.vtu", [&](const std::filesystem::path &temporary) {
     std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
     seepage.write_vtu(file);
@@ -146,7 +148,7 @@ void write_seepage_results(const Case &c, const reference::Seepage &seepage, con
 }
 
 int run_seepage(const SeepageOptions &options, std::ostream &out, std::ostream &err) {
-  const Case c = load_case(options.case_file, options.overrides);
+  const Case c = load_case_within_budget(options.case_file, options.overrides, options.max_memory, SolverUse::reference);
   const std::unique_ptr<reference::Seepage> fe = make_continuum_reference(c, &out);
   reference::Seepage &seepage = *fe;
   out << "case       " << c.name << "  (" << c.file << ")\n"

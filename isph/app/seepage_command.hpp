@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <ostream>
 #include <string>
@@ -16,6 +17,7 @@ struct SeepageOptions {
   std::string case_file;
   std::vector<std::string> overrides;
   std::string output_directory;
+  std::uint64_t max_memory = 0;  ///< bytes (0: default_memory_budget)
 };
 
 /// `isph seepage`: solves the steady Darcy–Forchheimer seepage of the case with the continuum

@@ -4,6 +4,10 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <cerrno>
+#include <csignal>
+#include <string>
+
 #include <unistd.h>
 
 namespace isph {
@@ -21,6 +25,23 @@ void write_atomically(const std::filesystem::path &target,
     std::filesystem::remove(temporary, ignored);
     throw;
   }
+}
+
+std::size_t remove_stale_temporaries(const std::filesystem::path &directory) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const auto &entry : std::filesystem::directory_iterator(directory, ec)) {
+    const std::string name = entry.path().filename().string();
+    const auto mark = name.rfind(".tmp.");
+    if (mark == std::string::npos || mark + 5 >= name.size() ||
+        name.find_first_not_of("0123456789", mark + 5) != std::string::npos || name.size() - mark - 5 > 9)
+      continue;
+    const pid_t writer = static_cast<pid_t>(std::stol(name.substr(mark + 5)));
+    if (writer == ::getpid() || ::kill(writer, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to judge)
+    std::error_code ignored;
+    removed += std::filesystem::remove(entry.path(), ignored);
+  }
+  return removed;
 }
 
 void write_text_atomically(const std::filesystem::path &target, const std::string &content) {

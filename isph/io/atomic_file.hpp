@@ -13,6 +13,10 @@ namespace isph {
 void write_atomically(const std::filesystem::path &target,
                       const std::function<void(const std::filesystem::path &)> &write);
 
+/// Removes the temporaries (`NAME.tmp.PID`) that a process killed while writing left in `directory`
+/// (not recursively), those of processes no longer alive; returns how many. A live writer's are kept.
+std::size_t remove_stale_temporaries(const std::filesystem::path &directory);
+
 /// write_atomically for text content.
 void write_text_atomically(const std::filesystem::path &target, const std::string &content);
 

@@ -14,8 +14,9 @@
 namespace isph {
 
 namespace {
-/// 2: the whole particle field table; 3: open-boundary counts; 4: the case identity, checked on read.
-const char *const format = "isph-checkpoint-4";
+/// 2: the whole particle field table; 3: open-boundary counts; 4: the case identity, checked on read;
+/// 5: a CRC-32 per dataset.
+const char *const format = "isph-checkpoint-5";
 [[noreturn]] void fail(const std::filesystem::path &file, const std::string &dataset, const std::string &what) {
   throw std::runtime_error(file.string() + ": " + dataset + ": " + what + " (the checkpoint is damaged; restart from an earlier one or rerun)");
 }
@@ -40,11 +41,13 @@ void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
     if (!std::isfinite(v) || v < c.time - 1e-9) fail(file, name, "expected a finite time not before the checkpoint's");
   }
   const ParticleSet<2> &p = c.particles;
-  std::uint64_t largest_id = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const auto kind = static_cast<unsigned>(p.kind[i]);
     if (kind > static_cast<unsigned>(ParticleKind::buffer)) fail(file, "kind", "particle " + std::to_string(i) + " has kind " + std::to_string(kind));
-    largest_id = std::max(largest_id, p.id[i]);
+    if (p.free_surface[i] > 3) fail(file, "free_surface", "particle " + std::to_string(i) + " has code " + std::to_string(p.free_surface[i]));
+    if (p.free_slip[i] > 1) fail(file, "free_slip", "particle " + std::to_string(i) + " has flag " + std::to_string(p.free_slip[i]));
+    if (p.material[i] < -1 || (p.kind[i] == ParticleKind::skeleton && p.material[i] < 0))
+      fail(file, "material", "particle " + std::to_string(i) + " has material " + std::to_string(p.material[i]));
     if (p.kind[i] != ParticleKind::fluid) continue;
     if (!(p.volume[i] > 0.0) || !std::isfinite(p.volume[i])) fail(file, "volume", "particle " + std::to_string(i) + " has no positive finite volume");
     if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i])) fail(file, "mass", "particle " + std::to_string(i) + " has no positive finite mass");
@@ -54,7 +57,17 @@ void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
   require_finite(file, "position", p.position);
   require_finite(file, "velocity", p.velocity);
   require_finite(file, "pressure", p.pressure);
-  if (p.size() && largest_id >= c.next_id) fail(file, "next_id", "a particle already has id " + std::to_string(largest_id));
+  require_finite(file, "wall_normal", p.wall_normal);
+  require_finite(file, "resistance", p.resistance);
+  require_finite(file, "acceleration", p.acceleration);
+  std::vector<std::uint64_t> ids = p.id;
+  std::sort(ids.begin(), ids.end());
+  if (const auto twin = std::adjacent_find(ids.begin(), ids.end()); twin != ids.end())
+    fail(file, "id", "two particles have id " + std::to_string(*twin));
+  if (!ids.empty() && ids.back() >= c.next_id) fail(file, "next_id", "a particle already has id " + std::to_string(ids.back()));
+  for (std::size_t k = 0; k < c.snapshots.size(); ++k)
+    if (c.snapshots[k].file != snapshot_file_name(k) || !std::isfinite(c.snapshots[k].time))
+      fail(file, "snapshot_files", "record " + std::to_string(k) + " is not snapshot " + snapshot_file_name(k));
   const CsrMatrix &m = c.linear_solver.setup_matrix;
   if (m.rows < 0 || (m.rows > 0 && m.row_offsets.size() != static_cast<std::size_t>(m.rows) + 1) || (m.rows == 0 && m.row_offsets.size() > 1) ||
       (m.rows && (m.row_offsets.front() != 0 || static_cast<std::size_t>(m.row_offsets.back()) != m.columns.size())))
@@ -125,7 +138,7 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
 }
 
 RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
-  Hdf5File f(file, Hdf5File::Mode::read);
+  Hdf5File f(file, Hdf5File::Mode::read, true);
   if (!f.has("id") || f.attribute_string("format") != format)
     throw std::runtime_error(file.string() + ": not an isph checkpoint of format " + format);
   RunCheckpoint c;
@@ -170,16 +183,27 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   std::vector<std::uint64_t> counts;
   f.read("snapshot_times", times, cols);
   f.read("snapshot_counts", counts, cols);
+  if (counts.size() != times.size()) fail(file, "snapshot_counts", "the snapshot records do not match their times");
   std::string name;
-  for (std::size_t k = 0; std::getline(names, name) && k < times.size(); ++k) c.snapshots.push_back({name, times[k], counts[k]});
+  for (std::size_t k = 0; std::getline(names, name); ++k) {
+    if (k >= times.size()) fail(file, "snapshot_files", "more snapshot names than snapshot times");
+    c.snapshots.push_back({name, times[k], counts[k]});
+  }
+  if (c.snapshots.size() != times.size()) fail(file, "snapshot_files", "fewer snapshot names than snapshot times");
   const std::size_t columns = static_cast<std::size_t>(f.attribute_int("probe_columns"));
   f.read("probe_rows", buffer, cols);
   if (columns == 0 || buffer.size() % columns != 0) fail(file, "probe_rows", std::to_string(buffer.size()) + " values are not rows of " + std::to_string(columns));
   for (std::size_t k = 0; k + columns <= buffer.size(); k += columns)
     c.probe_rows.emplace_back(buffer.begin() + k, buffer.begin() + k + columns);
-  if (counts.size() != times.size()) fail(file, "snapshot_counts", "the snapshot records do not match their times");
   check_contents(file, c);
   return c;
+}
+
+void require_known_materials(const std::filesystem::path &file, const RunCheckpoint &c, int count) {
+  for (std::size_t i = 0; i < c.particles.size(); ++i)
+    if (c.particles.material[i] >= count)
+      fail(file, "material", "particle " + std::to_string(i) + " has material " + std::to_string(c.particles.material[i]) +
+                                 ", the case has " + std::to_string(count));
 }
 
 }  // namespace isph

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include <boost/crc.hpp>
 #include <hdf5.h>
 
 namespace isph {
@@ -18,9 +19,18 @@ struct Handle {
     if (id >= 0) close(id);
   }
 };
+
+template <typename T>
+std::uint32_t crc32_of(const std::vector<T> &data) {
+  boost::crc_32_type crc;
+  crc.process_bytes(data.data(), data.size() * sizeof(T));
+  return crc.checksum();
+}
+const char *const checksum_attribute = "crc32";
 }  // namespace
 
-Hdf5File::Hdf5File(const std::filesystem::path &path, Mode mode) : path_(path) {
+Hdf5File::Hdf5File(const std::filesystem::path &path, Mode mode, bool require_checksums)
+    : path_(path), require_checksums_(require_checksums) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // report errors ourselves
   id_ = mode == Mode::create ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
                              : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -42,6 +52,10 @@ void Hdf5File::write_impl(const std::string &name, const std::vector<T> &data, s
   Handle set{H5Dcreate2(id_, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
   if (set.id < 0 || (!data.empty() && H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0))
     fail("cannot write dataset " + name);
+  const std::uint32_t crc = crc32_of(data);
+  Handle scalar{H5Screate(H5S_SCALAR), H5Sclose};
+  Handle attr{H5Acreate2(set.id, checksum_attribute, H5T_NATIVE_UINT32, scalar.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+  if (attr.id < 0 || H5Awrite(attr.id, H5T_NATIVE_UINT32, &crc) < 0) fail("cannot write the checksum of dataset " + name);
 }
 
 template <typename T>
@@ -54,9 +68,22 @@ void Hdf5File::read_impl(const std::string &name, std::vector<T> &data, std::siz
   if (rank < 1 || rank > 2) fail("dataset " + name + " is not 1-D or 2-D");
   H5Sget_simple_extent_dims(space.id, dims, nullptr);
   cols = rank == 2 ? dims[1] : 1;
+  // The size must be backed by stored bytes: a damaged header could claim 10^18 elements.
+  const hsize_t stored_bytes = H5Dget_storage_size(set.id);
+  if (cols != 0 && dims[0] > stored_bytes / sizeof(T) / cols)
+    fail("dataset " + name + " claims " + std::to_string(dims[0]) + " x " + std::to_string(cols) + " entries but stores " +
+         std::to_string(stored_bytes) + " bytes");
   data.resize(dims[0] * cols);
   if (!data.empty() && H5Dread(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     fail("cannot read dataset " + name);
+  if (H5Aexists(set.id, checksum_attribute) <= 0) {
+    if (require_checksums_) fail(name + ": no checksum (crc32)");
+    return;
+  }
+  std::uint32_t stored = 0;
+  Handle attr{H5Aopen(set.id, checksum_attribute, H5P_DEFAULT), H5Aclose};
+  if (attr.id < 0 || H5Aread(attr.id, H5T_NATIVE_UINT32, &stored) < 0) fail(name + ": cannot read its checksum (crc32)");
+  if (stored != crc32_of(data)) fail(name + ": the data do not match their checksum (crc32)");
 }
 
 void Hdf5File::write(const std::string &n, const std::vector<double> &d, std::size_t c) { write_impl(n, d, c, H5T_NATIVE_DOUBLE); }

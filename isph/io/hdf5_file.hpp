@@ -1,6 +1,8 @@
 #pragma once
 // A minimal RAII layer over the HDF5 C API: whole 1-D or 2-D datasets of a few element types and
-// scalar attributes on the file root. Errors become std::runtime_error naming file and dataset.
+// scalar attributes on the file root. Every dataset carries the CRC-32 of its bytes (attribute
+// `crc32`), checked on read, so a file edited or damaged below HDF5's own structure is refused.
+// Errors become std::runtime_error naming file and dataset.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -11,7 +13,9 @@ namespace isph {
 class Hdf5File {
  public:
   enum class Mode { create, read };
-  Hdf5File(const std::filesystem::path &path, Mode mode);
+  /// require_checksums: a dataset without its `crc32` is refused on read (files written before
+  /// the checksums were introduced have none; only checkpoints insist).
+  Hdf5File(const std::filesystem::path &path, Mode mode, bool require_checksums = false);
   ~Hdf5File();
   Hdf5File(const Hdf5File &) = delete;
   Hdf5File &operator=(const Hdf5File &) = delete;
@@ -45,6 +49,7 @@ class Hdf5File {
 
   std::filesystem::path path_;
   std::int64_t id_ = -1;  // hid_t
+  bool require_checksums_ = false;
 };
 
 }  // namespace isph

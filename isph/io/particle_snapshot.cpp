@@ -1,5 +1,6 @@
 #include "isph/io/particle_snapshot.hpp"
 
+#include <cstdio>
 #include <sstream>
 
 #include "isph/io/atomic_file.hpp"
@@ -7,6 +8,12 @@
 #include "isph/io/particle_fields.hpp"
 
 namespace isph {
+
+std::string snapshot_file_name(std::size_t k) {
+  char name[64];
+  std::snprintf(name, sizeof name, "snapshots/particles_%06zu.h5", k);
+  return name;
+}
 
 void write_particle_snapshot(const std::filesystem::path &h5, const ParticleSet<2> &p, const SnapshotMetadata &meta) {
   write_atomically(h5, [&](const std::filesystem::path &temporary) {

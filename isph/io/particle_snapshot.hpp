@@ -22,6 +22,9 @@ struct SnapshotMetadata {
   std::string case_name;
 };
 
+/// The name of a run's k-th snapshot, relative to its output folder: snapshots/particles_00000k.h5.
+std::string snapshot_file_name(std::size_t k);
+
 /// Writes the snapshot atomically.
 void write_particle_snapshot(const std::filesystem::path &h5, const ParticleSet<2> &particles,
                              const SnapshotMetadata &meta);

@@ -60,14 +60,17 @@ std::vector<std::string> probe_columns(const Case &c) {
 }
 
 void RunOutputs::write_snapshot(const IsphSolver<2> &solver) {
-  char name[64];
-  std::snprintf(name, sizeof name, "snapshots/particles_%06zu.h5", state_.snapshots.size());
+  const std::string name = snapshot_file_name(state_.snapshots.size());
   write_particle_snapshot(directory_ / name, solver.particles(), {solver.time(), solver.step(), case_.name});
   state_.snapshots.push_back({name, solver.time(), solver.particles().size()});
 }
 
 void RunOutputs::write_growing_files() {
-  write_xdmf_index(directory_ / "particles.xdmf", state_.snapshots);
+  // A run restarted into another folder indexes only the snapshots that folder holds.
+  std::vector<SnapshotRecord> present;
+  for (const SnapshotRecord &s : state_.snapshots)
+    if (std::filesystem::exists(directory_ / s.file)) present.push_back(s);
+  write_xdmf_index(directory_ / "particles.xdmf", present);
   std::ostringstream csv;
   const std::vector<std::string> columns = probe_columns(case_);
   for (std::size_t k = 0; k < columns.size(); ++k) csv << (k ? "," : "") << columns[k];

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "coupling/case/restart_identity.hpp"
+#include "isph/io/atomic_file.hpp"
 #include "coupling/discretisation/particle_layout.hpp"
 #include "isph/diagnostics/volumes.hpp"
 #include "isph/io/checkpoint.hpp"
@@ -86,6 +87,8 @@ class Run {
 
   RunOutcome execute() {
     fs::create_directories(options_.output / "snapshots");
+    // A run killed while writing (SIGKILL, a power cut) left its temporaries; this run owns the folder.
+    for (const fs::path &d : {options_.output, options_.output / "snapshots"}) remove_stale_temporaries(d);
     ParticleSet<2> particles = initial_particles();
     use_threads(options_);  // the FE solve of a seepage start may have changed the team size
     IsphSolver<2> solver(case_, std::move(particles));
@@ -143,6 +146,7 @@ class Run {
                              (d->case_value.empty() ? "(not set)" : d->case_value) +
                              "; a restart continues the same case (only " + free + " may change)");
     }
+    require_known_materials(*options_.restart, state_, static_cast<int>(case_.materials.size()));
     return std::move(state_.particles);
   }
 

@@ -8,6 +8,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <nlohmann/json.hpp>
 
 #include "isph/app/exit_codes.hpp"
@@ -240,11 +241,76 @@ TEST(IsphRun, DamagedCheckpointIsRefusedNamingTheDataset) {
   expect_refused("solver_row_offsets", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.row_offsets[1] = -5; });
   expect_refused("solver_values", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.values[0] = NAN; });
   expect_refused("next_probe", [](RunCheckpoint &c) { c.next_probe = -1.0; });
+  expect_refused("id", [](RunCheckpoint &c) { c.particles.id[1] = c.particles.id[0]; });
+  expect_refused("free_surface", [&](RunCheckpoint &c) { c.particles.free_surface[fluid] = 77; });
+  expect_refused("material", [](RunCheckpoint &c) { c.particles.material[0] = -5; });
+  expect_refused("wall_normal", [](RunCheckpoint &c) { c.particles.wall_normal[0].y() = NAN; });
+  expect_refused("snapshot_files", [](RunCheckpoint &c) { c.snapshots.back().file = "../../elsewhere.h5"; });
   const CliResult r = run_isph(run_args(fresh_directory("damaged_restart"), 0.06, {"--restart", damaged.string()}));
   EXPECT_EQ(r.code, exit_code::failure);
-  EXPECT_THAT(r.err, HasSubstr("damaged.h5: next_probe: expected a finite time not before the checkpoint's"));
+  EXPECT_THAT(r.err, HasSubstr("damaged.h5: snapshot_files: record "));
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+
+  // A material this case does not have (the dam break has none): refused at the restart.
+  RunCheckpoint foreign = good;
+  foreign.particles.material[fluid] = 3;
+  write_checkpoint(damaged, foreign);
+  const CliResult m = run_isph(run_args(fresh_directory("damaged_restart"), 0.06, {"--restart", damaged.string()}));
+  EXPECT_EQ(m.code, exit_code::failure);
+  EXPECT_THAT(m.err, HasSubstr("damaged.h5: material: particle " + std::to_string(fluid) + " has material 3, the case has 0"));
+
+  // A value changed behind the file's back (below HDF5, or by a tool that does not know the
+  // checksums): the dataset's CRC-32 no longer matches.
+  write_checkpoint(damaged, good);
+  {
+    const hid_t file = H5Fopen(damaged.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t set = H5Dopen2(file, "pressure", H5P_DEFAULT);
+    std::vector<double> pressure(good.particles.size());
+    ASSERT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, pressure.data()), 0);
+    pressure[fluid] += 1.0;
+    ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, pressure.data()), 0);
+    H5Dclose(set);
+    H5Fclose(file);
+  }
+  const CliResult crc = run_isph(run_args(fresh_directory("damaged_restart"), 0.06, {"--restart", damaged.string()}));
+  EXPECT_EQ(crc.code, exit_code::failure);
+  EXPECT_THAT(crc.err, HasSubstr("damaged.h5: pressure: the data do not match their checksum (crc32)"));
+  EXPECT_EQ(std::count(crc.err.begin(), crc.err.end(), '\n'), 1);
   fs::remove_all(out);
+}
+
+// A run killed while writing leaves NAME.tmp.PID behind; the next run into the folder removes
+// those of dead processes and keeps a live writer's (pid 1 is always alive).
+TEST(IsphRun, TemporariesOfKilledWritersAreRemoved) {
+  const fs::path out = fresh_directory("stale_temporaries");
+  fs::create_directories(out / "snapshots");
+  for (const fs::path &f : {out / "probes.csv.tmp.999999999", out / "snapshots" / "particles_000001.h5.tmp.999999998", out / "summary.json.tmp.1"})
+    std::ofstream(f) << "torn";
+  ASSERT_EQ(run_isph(run_args(out, 0.02)).code, exit_code::ok);
+  EXPECT_FALSE(fs::exists(out / "probes.csv.tmp.999999999"));
+  EXPECT_FALSE(fs::exists(out / "snapshots" / "particles_000001.h5.tmp.999999998"));
+  EXPECT_TRUE(fs::exists(out / "summary.json.tmp.1"));
+  fs::remove_all(out);
+}
+
+// Restarted into a new folder, the index lists only the snapshots that folder holds.
+TEST(IsphRun, RestartIntoAnotherFolderIndexesOnlyItsSnapshots) {
+  const fs::path first = fresh_directory("restart_elsewhere_first"), second = fresh_directory("restart_elsewhere_second");
+  ASSERT_EQ(run_isph(run_args(first, 0.03)).code, exit_code::ok);
+  const std::size_t before = read_checkpoint(first / "checkpoint.h5").snapshots.size();
+  ASSERT_EQ(run_isph(run_args(second, 0.06, {"--restart", (first / "checkpoint.h5").string()})).code, exit_code::ok);
+  std::ifstream in(second / "particles.xdmf");
+  const std::string xdmf((std::istreambuf_iterator<char>(in)), {});
+  const RunCheckpoint after = read_checkpoint(second / "checkpoint.h5");
+  ASSERT_GT(after.snapshots.size(), before);
+  std::size_t listed = 0;
+  for (const SnapshotRecord &s : after.snapshots) {
+    const bool present = fs::exists(second / s.file);
+    EXPECT_EQ(xdmf.find(s.file) != std::string::npos, present) << s.file;
+    listed += present;
+  }
+  EXPECT_EQ(listed, after.snapshots.size() - before);
+  for (const fs::path &d : {first, second}) fs::remove_all(d);
 }
 
 // Respawned buffer particles start one buffer depth upstream: a domain that ends between the last
