@@ -98,42 +98,50 @@ void Hdf5File::read(const std::string &n, std::vector<std::uint8_t> &d, std::siz
 bool Hdf5File::has(const std::string &name) const { return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0; }
 
 namespace {
-void write_scalar_attribute(hid_t file, const std::string &name, hid_t type, const void *value) {
+bool write_scalar_attribute(hid_t file, const std::string &name, hid_t type, const void *value) {
   Handle space{H5Screate(H5S_SCALAR), H5Sclose};
   Handle attr{H5Acreate2(file, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  if (attr.id < 0 || H5Awrite(attr.id, type, value) < 0) throw std::runtime_error("cannot write attribute " + name);
+  return attr.id >= 0 && H5Awrite(attr.id, type, value) >= 0;
 }
-void read_scalar_attribute(hid_t file, const std::string &name, hid_t type, void *value) {
+/// A scalar attribute; false if it is missing, not a scalar or not convertible to `type`.
+bool read_scalar_attribute(hid_t file, const std::string &name, hid_t type, void *value) {
   Handle attr{H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose};
-  if (attr.id < 0 || H5Aread(attr.id, type, value) < 0) throw std::runtime_error("cannot read attribute " + name);
+  if (attr.id < 0) return false;
+  Handle space{H5Aget_space(attr.id), H5Sclose};
+  return H5Sget_simple_extent_npoints(space.id) == 1 && H5Aread(attr.id, type, value) >= 0;
 }
 }  // namespace
 
 void Hdf5File::set_attribute(const std::string &name, double value) {
-  write_scalar_attribute(id_, name, H5T_NATIVE_DOUBLE, &value);
+  if (!write_scalar_attribute(id_, name, H5T_NATIVE_DOUBLE, &value)) fail("cannot write attribute " + name);
 }
 void Hdf5File::set_attribute(const std::string &name, std::int64_t value) {
-  write_scalar_attribute(id_, name, H5T_NATIVE_INT64, &value);
+  if (!write_scalar_attribute(id_, name, H5T_NATIVE_INT64, &value)) fail("cannot write attribute " + name);
 }
 void Hdf5File::set_attribute(const std::string &name, const std::string &value) {
   Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
   H5Tset_size(type.id, value.size() + 1);
-  write_scalar_attribute(id_, name, type.id, value.c_str());
+  if (!write_scalar_attribute(id_, name, type.id, value.c_str())) fail("cannot write attribute " + name);
 }
 double Hdf5File::attribute_double(const std::string &name) const {
   double v = 0;
-  read_scalar_attribute(id_, name, H5T_NATIVE_DOUBLE, &v);
+  if (!read_scalar_attribute(id_, name, H5T_NATIVE_DOUBLE, &v)) fail(name + ": no readable number (attribute)");
   return v;
 }
 std::int64_t Hdf5File::attribute_int(const std::string &name) const {
   std::int64_t v = 0;
-  read_scalar_attribute(id_, name, H5T_NATIVE_INT64, &v);
+  if (!read_scalar_attribute(id_, name, H5T_NATIVE_INT64, &v)) fail(name + ": no readable integer (attribute)");
   return v;
 }
 std::string Hdf5File::attribute_string(const std::string &name) const {
   Handle attr{H5Aopen(id_, name.c_str(), H5P_DEFAULT), H5Aclose};
   if (attr.id < 0) fail("no attribute " + name);
   Handle type{H5Aget_type(attr.id), H5Tclose};
+  Handle space{H5Aget_space(attr.id), H5Sclose};
+  // Only what write_scalar_attribute writes: one fixed-length string (a variable-length one would
+  // be read as a pointer, an array would overrun the buffer).
+  if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) != 0 || H5Sget_simple_extent_npoints(space.id) != 1)
+    fail(name + ": not a fixed-length text (attribute)");
   std::string value(H5Tget_size(type.id), '\0');
   if (H5Aread(attr.id, type.id, value.data()) < 0) fail("cannot read attribute " + name);
   value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
