@@ -48,9 +48,10 @@ void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
     if (p.free_slip[i] > 1) fail(file, "free_slip", "particle " + std::to_string(i) + " has flag " + std::to_string(p.free_slip[i]));
     if (p.material[i] < -1 || (p.kind[i] == ParticleKind::skeleton && p.material[i] < 0))
       fail(file, "material", "particle " + std::to_string(i) + " has material " + std::to_string(p.material[i]));
-    if (p.kind[i] != ParticleKind::fluid) continue;
     if (!(p.volume[i] > 0.0) || !std::isfinite(p.volume[i])) fail(file, "volume", "particle " + std::to_string(i) + " has no positive finite volume");
-    if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i])) fail(file, "mass", "particle " + std::to_string(i) + " has no positive finite mass");
+    if (!(p.mass[i] >= 0.0) || !std::isfinite(p.mass[i])) fail(file, "mass", "particle " + std::to_string(i) + " has no finite mass >= 0");
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    if (!(p.mass[i] > 0.0)) fail(file, "mass", "fluid particle " + std::to_string(i) + " has no positive mass");
     if (!(p.volume_fraction[i] > 0.0 && p.volume_fraction[i] <= 1.0))
       fail(file, "volume_fraction", "particle " + std::to_string(i) + " has φ outside (0, 1]");
   }
@@ -199,11 +200,19 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   return c;
 }
 
-void require_known_materials(const std::filesystem::path &file, const RunCheckpoint &c, int count) {
-  for (std::size_t i = 0; i < c.particles.size(); ++i)
-    if (c.particles.material[i] >= count)
+void require_consistent_with_case(const std::filesystem::path &file, const RunCheckpoint &c, int material_count,
+                                  const Box<2> &domain) {
+  for (std::size_t i = 0; i < c.particles.size(); ++i) {
+    if (c.particles.material[i] >= material_count)
       fail(file, "material", "particle " + std::to_string(i) + " has material " + std::to_string(c.particles.material[i]) +
-                                 ", the case has " + std::to_string(count));
+                                 ", the case has " + std::to_string(material_count));
+    const Vec<2> &x = c.particles.position[i];
+    if ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any()) {
+      std::ostringstream s;
+      s << "particle " << i << " at (" << x.x() << ", " << x.y() << ") lies outside the case's domain";
+      fail(file, "position", s.str());
+    }
+  }
 }
 
 }  // namespace isph

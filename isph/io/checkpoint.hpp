@@ -36,7 +36,9 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
 /// finite values, positive volumes and masses, the CSR structure of the stored PPE matrix, the
 /// snapshot and probe records. Throws std::runtime_error "FILE: DATASET: what is wrong".
 RunCheckpoint read_checkpoint(const std::filesystem::path &file);
-/// Refuses (as read_checkpoint does) a particle whose material is not one of the case's `count`.
-void require_known_materials(const std::filesystem::path &file, const RunCheckpoint &c, int count);
+/// Refuses (as read_checkpoint does) what only the case can judge: a particle whose material is
+/// not one of the case's `material_count`, or that lies outside the case's domain.
+void require_consistent_with_case(const std::filesystem::path &file, const RunCheckpoint &c, int material_count,
+                                  const Box<2> &domain);
 
 }  // namespace isph

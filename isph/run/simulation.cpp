@@ -146,7 +146,7 @@ class Run {
                              (d->case_value.empty() ? "(not set)" : d->case_value) +
                              "; a restart continues the same case (only " + free + " may change)");
     }
-    require_known_materials(*options_.restart, state_, static_cast<int>(case_.materials.size()));
+    require_consistent_with_case(*options_.restart, state_, static_cast<int>(case_.materials.size()), case_.domain);
     return std::move(state_.particles);
   }
 
@@ -214,7 +214,8 @@ class Run {
     outputs_.write_growing_files();
     outputs_.write_summary(solver, "failed", diagnosis.str(), wall_seconds());
     const fs::path checkpoint = options_.output / "checkpoint.h5";
-    err_ << diagnosis.str() << "; last good checkpoint: " << (fs::exists(checkpoint) ? checkpoint.string() : "none")
+    const std::string last_good = fs::exists(checkpoint) ? checkpoint.string() : options_.restart ? options_.restart->string() : "none";
+    err_ << diagnosis.str() << "; last good checkpoint: " << last_good
          << ", failed state: " << (options_.output / "failure.h5").string() << "\n";
     return RunOutcome::failed;
   }

@@ -245,19 +245,27 @@ TEST(IsphRun, DamagedCheckpointIsRefusedNamingTheDataset) {
   expect_refused("free_surface", [&](RunCheckpoint &c) { c.particles.free_surface[fluid] = 77; });
   expect_refused("material", [](RunCheckpoint &c) { c.particles.material[0] = -5; });
   expect_refused("wall_normal", [](RunCheckpoint &c) { c.particles.wall_normal[0].y() = NAN; });
+  expect_refused("volume", [&](RunCheckpoint &c) { c.particles.volume[fluid == 0 ? 1 : 0] = NAN; });
   expect_refused("snapshot_files", [](RunCheckpoint &c) { c.snapshots.back().file = "../../elsewhere.h5"; });
   const CliResult r = run_isph(run_args(fresh_directory("damaged_restart"), 0.06, {"--restart", damaged.string()}));
   EXPECT_EQ(r.code, exit_code::failure);
   EXPECT_THAT(r.err, HasSubstr("damaged.h5: snapshot_files: record "));
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
 
-  // A material this case does not have (the dam break has none): refused at the restart.
+  // A material this case does not have (the dam break has none), a particle outside its domain:
+  // consistent files, refused at the restart against the case.
   RunCheckpoint foreign = good;
   foreign.particles.material[fluid] = 3;
   write_checkpoint(damaged, foreign);
   const CliResult m = run_isph(run_args(fresh_directory("damaged_restart"), 0.06, {"--restart", damaged.string()}));
   EXPECT_EQ(m.code, exit_code::failure);
   EXPECT_THAT(m.err, HasSubstr("damaged.h5: material: particle " + std::to_string(fluid) + " has material 3, the case has 0"));
+  RunCheckpoint far = good;
+  far.particles.position[fluid] = {1e20, 1e20};
+  write_checkpoint(damaged, far);
+  const CliResult outside = run_isph(run_args(fresh_directory("damaged_restart"), 0.06, {"--restart", damaged.string()}));
+  EXPECT_EQ(outside.code, exit_code::failure);
+  EXPECT_THAT(outside.err, HasSubstr("damaged.h5: position: particle " + std::to_string(fluid) + " at (1e+20, 1e+20) lies outside the case's domain"));
 
   // A value changed behind the file's back (below HDF5, or by a tool that does not know the
   // checksums): the dataset's CRC-32 no longer matches.
