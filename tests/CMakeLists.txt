@@ -64,3 +64,13 @@ add_test(NAME cli.signals
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_signals.py
                  $<TARGET_FILE:isph> ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/cli_signals)
 
+# The mutation fuzzer of hostile input (issue 12, docs/hostile-input.md): a short deterministic batch
+# of case mutants (`isph check`) and checkpoint mutants (`isph run --restart`), about 60 s on one
+# core. Seed 1: the same mutants as the first ones of the long batch (`--count 5000
+# --checkpoint-count 500`); a failing mutant is kept under fuzz_failures/ with its command.
+add_test(NAME fuzz.short_batch
+         COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/fuzz_inputs.py --mode all --count 40
+                 --checkpoint-count 8 --seed 1 --timeout 20 --isph $<TARGET_FILE:isph>
+                 --keep-failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz_failures
+                 --summary ${CMAKE_CURRENT_BINARY_DIR}/fuzz_short_batch.csv)
+set_tests_properties(fuzz.short_batch PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
