@@ -2,6 +2,7 @@
 // finite differences, V1 (Ergun column), V2 (manufactured solution), V3 (Darcy rectangular dam),
 // V5 (Forchheimer rectangular dam vs 1-D Forchheimer–Dupuit), mass balance, point sampling.
 // Tolerances are stated here and justified in docs/validation.md ("Continuum reference").
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iomanip>
@@ -37,9 +38,11 @@ using dealii::Vector;
 /// and `reference` are YAML flow-map bodies.
 Case rectangular_dam(double L, double height, const std::string &resistance, const std::string &boundaries,
                      const std::string &reference) {
+  // The domain reaches above every level the tests set (2.2 m at most): a level is still water
+  // against the domain, and one above its top is refused.
   std::ostringstream y;
   y << "name: rectangular_dam\n"
-    << "domain: {min: [-0.6, -0.2], max: [" << L + 0.6 << ", " << height + 0.2 << "]}\n"
+    << "domain: {min: [-0.6, -0.2], max: [" << L + 0.6 << ", " << std::max(height + 0.2, 2.5) << "]}\n"
     << "materials:\n  soil: {porosity: 0.41, d50: 0.035, resistance: " << resistance << "}\n"
     << "regions:\n"
     << "  reservoir: {kind: fluid, polygon: [[-0.5, 0], [0, 0], [0, 0.1], [-0.5, 0.1]]}\n"
