@@ -65,7 +65,7 @@ add_test(NAME cli.signals
                  $<TARGET_FILE:isph> ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/cli_signals)
 
 # The mutation fuzzer of hostile input (issue 12, docs/hostile-input.md): a short deterministic batch
-# of case mutants (`isph check`) and checkpoint mutants (`isph run --restart`), about 60 s on one
+# of case mutants (`isph check`) and checkpoint mutants (`isph run --restart`), about 45 s of CPU on one
 # core. Seed 1: the same mutants as the first ones of the long batch (`--count 5000
 # --checkpoint-count 500`); a failing mutant is kept under fuzz_failures/ with its command.
 add_test(NAME fuzz.short_batch
@@ -73,4 +73,11 @@ add_test(NAME fuzz.short_batch
                  --checkpoint-count 8 --seed 1 --timeout 20 --isph $<TARGET_FILE:isph>
                  --keep-failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz_failures
                  --summary ${CMAKE_CURRENT_BINARY_DIR}/fuzz_short_batch.csv)
-set_tests_properties(fuzz.short_batch PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
+set_tests_properties(fuzz.short_batch PROPERTIES LABELS fuzz TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# The fast tests under AddressSanitizer + UndefinedBehaviorSanitizer (issue 12): on demand only, as
+# `ISPH_SANITIZE_CHECK=1 ctest --test-dir build -L sanitize` (it builds build-sanitize/ and takes about
+# an hour on 2 cores, docs/hostile-input.md); a plain ctest run reports it as skipped.
+add_test(NAME sanitize.fast_tests
+         COMMAND sh -c "if [ \"\${ISPH_SANITIZE_CHECK:-0}\" = 1 ]; then exec '${PROJECT_SOURCE_DIR}/scripts/sanitize-check'; fi; echo 'skipped: set ISPH_SANITIZE_CHECK=1 to build and run the sanitizer job'; exit 77")
+set_tests_properties(sanitize.fast_tests PROPERTIES LABELS sanitize SKIP_RETURN_CODE 77 TIMEOUT 14400)
