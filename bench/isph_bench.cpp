@@ -1,58 +1,96 @@
-// Performance harness (not a test): the dam break of cases/dam_break at a chosen particle count,
-// a chosen thread count, a fixed number of steps after a warm-up. Writes one CSV row per run with
-// particle-steps per second and the time per step split by stage.
+// Performance harness (not a test): a shipped case at a chosen resolution and thread count, a fixed
+// number of steps after a warm-up. Writes one CSV row per run: the set-up time (case, layout or FE
+// start, solver), fluid particle-steps per second and the time per step split by stage (the pair
+// loops without the porous state's skeleton sums, which have their own column).
 //
-//   isph_bench --fluid 100000 --threads 2 --steps 20 [--warmup 5] [--csv bench/results.csv]
+//   isph_bench --fluid 100000 --threads 2 --steps 20            (the dam break at 10^5 fluid)
+//   isph_bench --case liu1999_porous_dam_break --set isph.particle_spacing=0.0025 --steps 100
+//   isph_bench --case rockfill_dam --set isph.particle_spacing=0.02 --set isph.initial_state=seepage
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "coupling/case/case.hpp"
 #include "coupling/discretisation/particle_layout.hpp"
-#include "isph/setup/initial_particles.hpp"
 #include "isph/projection/isph_solver.hpp"
 #include "isph/setup/case_schema.hpp"
+#include "isph/setup/initial_particles.hpp"
+#include "isph/setup/seepage_start.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string case_path(const std::string &name_or_file) {
+  if (name_or_file.find('/') != std::string::npos || name_or_file.find(".yaml") != std::string::npos)
+    return name_or_file;
+  return std::string(ISPH_SOURCE_DIR) + "/cases/" + name_or_file + "/case.yaml";
+}
+
+isph::ParticleSet<2> initial_particles(const isph::Case &c) {
+  if (c.isph.initial_state == isph::InitialState::seepage) return isph::make_seepage_start(c, nullptr).particles;
+  return isph::make_initial_particles(c, isph::make_particle_layout(c));
+}
+
+}  // namespace
+
 int main(int argc, char **argv) {
-  CLI::App app{"isph_bench: dam-break throughput at a given size and thread count"};
-  long fluid = 10000;
+  CLI::App app{"isph_bench: throughput of a shipped case at a given resolution and thread count"};
+  std::string case_name = "dam_break", csv, label;
+  std::vector<std::string> overrides;
+  long fluid = 0;
   int threads = 1, steps = 20, warmup = 5;
-  std::string csv, case_file = std::string(ISPH_SOURCE_DIR) + "/cases/dam_break/case.yaml", preconditioner = "amg";
-  app.add_option("--fluid", fluid, "target number of fluid particles");
+  app.add_option("--case", case_name, "a shipped case's name or a case file (default dam_break)");
+  app.add_option("--set", overrides, "KEY=VALUE override, as for isph run (repeatable)");
+  app.add_option("--fluid", fluid, "dam break only: the fluid count the column's spacing is chosen for");
   app.add_option("--threads", threads, "OpenMP threads");
-  app.add_option("--steps", steps, "measured steps");
-  app.add_option("--warmup", warmup, "steps before measuring");
-  app.add_option("--preconditioner", preconditioner, "amg or jacobi");
+  app.add_option("--steps", steps, "measured steps")->check(CLI::PositiveNumber);
+  app.add_option("--warmup", warmup, "steps before measuring")->check(CLI::NonNegativeNumber);
+  app.add_option("--label", label, "free text for the CSV row (default: the overrides)");
   app.add_option("--csv", csv, "append the result row to this CSV file");
   CLI11_PARSE(app, argc, argv);
 #ifdef _OPENMP
   omp_set_num_threads(threads);
 #endif
-  // Column of 0.146 m × 0.292 m: d0 for the requested count.
-  const double d0 = std::sqrt(0.146 * 0.292 / static_cast<double>(fluid));
-  std::ostringstream spacing;
-  spacing.precision(17);
-  spacing << "isph.particle_spacing=" << d0;
-  const isph::Case c = isph::load_case(case_file, {spacing.str(), "isph.ppe.preconditioner=" + preconditioner});
-  isph::IsphSolver<2> solver(c, isph::make_initial_particles(c, isph::make_particle_layout(c)));
+  if (fluid > 0) {
+    if (case_name != "dam_break") {
+      std::cerr << "isph_bench: --fluid applies to the dam break only\n";
+      return 2;
+    }
+    // The Koshizuka & Oka column of 0.146 m × 0.292 m: d0 for the requested count.
+    std::ostringstream spacing;
+    spacing.precision(17);
+    spacing << "isph.particle_spacing=" << std::sqrt(0.146 * 0.292 / static_cast<double>(fluid));
+    overrides.insert(overrides.begin(), spacing.str());
+  }
+  if (label.empty())
+    for (const std::string &o : overrides) label += (label.empty() ? "" : " ") + o;
+
+  const auto set_up = Clock::now();
+  const isph::Case c = isph::load_case(case_path(case_name), overrides);
+  isph::IsphSolver<2> solver(c, initial_particles(c));
+  const double setup_seconds = seconds_since(set_up);
   for (int k = 0; k < warmup; ++k) solver.advance();
 
   isph::StepReport total;
-  long iterations = 0, rebuilds = 0;
-  const auto start = std::chrono::steady_clock::now();
+  long iterations = 0, rebuilds = 0, fluid_steps = 0;
+  const auto start = Clock::now();
   for (int k = 0; k < steps; ++k) {
+    fluid_steps += static_cast<long>(solver.particles().count(isph::ParticleKind::fluid));
     const isph::StepReport r = solver.advance();
     total.t_neighbours += r.t_neighbours;
+    total.t_porous += r.t_porous;
     total.t_pairs += r.t_pairs;
     total.t_assembly += r.t_assembly;
     total.t_ppe_transfer += r.t_ppe_transfer;
@@ -61,20 +99,24 @@ int main(int argc, char **argv) {
     iterations += r.ppe.iterations;
     rebuilds += r.ppe.preconditioner_rebuilt;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall = seconds_since(start);
   const auto &p = solver.particles();
-  const double n_fluid = static_cast<double>(p.count(isph::ParticleKind::fluid)), n_all = static_cast<double>(p.size());
   auto ms = [&](double t) { return 1e3 * t / steps; };
   std::ostringstream row;
   row.precision(6);
-  row << static_cast<long>(n_fluid) << "," << static_cast<long>(n_all) << "," << threads << "," << preconditioner << ","
-      << steps << "," << n_fluid * steps / wall << "," << n_all * steps / wall << "," << ms(wall) << ","
-      << ms(total.t_neighbours) << "," << ms(total.t_pairs) << "," << ms(total.t_assembly) << ","
+  std::string quoted_label = label;
+  for (char &ch : quoted_label)
+    if (ch == ',' || ch == '"') ch = ';';
+  row << c.name << "," << quoted_label << "," << fluid_steps / steps << "," << p.size() << "," << threads << ","
+      << steps << "," << setup_seconds << "," << static_cast<double>(fluid_steps) / wall << ","
+      << static_cast<double>(p.size()) * steps / wall << "," << ms(wall) << "," << ms(total.t_neighbours) << ","
+      << ms(total.t_porous) << "," << ms(total.t_pairs - total.t_porous) << "," << ms(total.t_assembly) << ","
       << ms(total.t_ppe_transfer) << "," << ms(total.t_ppe_setup) << "," << ms(total.t_ppe_solve) << ","
       << double(iterations) / steps << "," << rebuilds;
   const std::string header =
-      "fluid_particles,particles,threads,preconditioner,steps,fluid_particle_steps_per_s,particle_steps_per_s,ms_per_step,"
-      "ms_neighbours,ms_pair_loops,ms_ppe_assembly,ms_ppe_transfer,ms_amg_setup,ms_krylov,ppe_iterations,amg_rebuilds";
+      "case,label,fluid_particles,particles,threads,steps,setup_s,fluid_particle_steps_per_s,particle_steps_per_s,"
+      "ms_per_step,ms_neighbours,ms_porous_state,ms_pair_loops,ms_ppe_assembly,ms_ppe_transfer,ms_amg_setup,"
+      "ms_krylov,ppe_iterations,amg_rebuilds";
   std::cout << header << "\n" << row.str() << "\n";
   if (!csv.empty()) {
     const bool fresh = !std::ifstream(csv).good();

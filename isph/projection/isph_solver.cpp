@@ -73,7 +73,7 @@ StepReport IsphSolver<dim>::advance() {
     Stopwatch pairs(report.t_pairs);
     // 2.–3. State k: porous state, walls (with the ghost velocities of the viscous term), kernel
     // sums, the ECS inputs ε^k and what the schemes take from state k.
-    evaluate_state(particles_.velocity, particles_.velocity, true);
+    evaluate_state(particles_.velocity, particles_.velocity, true, report);
     density_deviation(s.sums, particles_, context_.lattice, s.deviation_k);
     schemes_.for_all([&](Scheme<dim> &scheme) { scheme.at_state_k(v); });
     predict(context_, neighbours_.all(), s.porous, s.walls, s.dt, particles_, s.prediction);  // 4. predictor
@@ -87,7 +87,7 @@ StepReport IsphSolver<dim>::advance() {
     // of a fluid at rest (measured: a 50 % pressure spike above a porous layer at the first step; a
     // (1/φ)∇·(φ∇p) Laplacian fixes the statics but grows unstable at the interface within 2 s). The
     // same split as at walls (boundaries/wall_extrapolation.hpp).
-    evaluate_state(s.prediction.u_star, s.prediction.u_old, false);
+    evaluate_state(s.prediction.u_star, s.prediction.u_old, false, report);
     detect_free_surface(context_, neighbours_.all(), s.sums, s.prediction, particles_, s.surface);
     build_ppe_source(v, schemes_, s.source);
   }
@@ -133,8 +133,11 @@ void IsphSolver<dim>::update_neighbours(bool resort_due, StepReport &report) {
 /// The porous state, the wall extrapolation and the kernel sums of the current positions.
 template <int dim>
 void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic,
-                                     bool with_ghosts) {
-  evaluate_porous_state(context_, neighbours_.skeleton(), u_kinematic, particles_, state_.porous);
+                                     bool with_ghosts, StepReport &report) {
+  {
+    Stopwatch porous(report.t_porous);
+    evaluate_porous_state(context_, neighbours_.skeleton(), u_kinematic, particles_, state_.porous);
+  }
   extrapolate_to_walls(context_, neighbours_.all(), particles_, u_source, u_kinematic, with_ghosts, state_.walls);
   compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums);
 }

@@ -64,7 +64,8 @@ class IsphSolver {
  private:
   StepView<dim> view() const { return {context_, neighbours_, particles_, state_}; }
   void update_neighbours(bool resort_due, StepReport &report);
-  void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts);
+  void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts,
+                      StepReport &report);
   void solve_pressure(StepReport &report);
 
   void exchange_through_open_boundaries(StepReport &report);

@@ -11,8 +11,8 @@ struct StepReport {
   int surface_particles = 0;
   LinearSolveReport ppe;
   bool neighbours_rebuilt = false;
-  // wall time per stage [s]
-  double t_neighbours = 0.0, t_pairs = 0.0, t_assembly = 0.0, t_ppe_transfer = 0.0, t_ppe_setup = 0.0,
+  // wall time per stage [s]; t_porous (the skeleton sums, formulation §4) is part of t_pairs
+  double t_neighbours = 0.0, t_porous = 0.0, t_pairs = 0.0, t_assembly = 0.0, t_ppe_transfer = 0.0, t_ppe_setup = 0.0,
          t_ppe_solve = 0.0;
 };
 
