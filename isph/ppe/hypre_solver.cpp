@@ -4,13 +4,16 @@
 // earlier matrix of the same size still smooths with the current matrix; only the coarse levels
 // are old. The Krylov method is given a no-op preconditioner set-up so that it never rebuilds the
 // hierarchy by itself; this class decides when to (see linear_solver.hpp).
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
 #include "isph/ppe/linear_solver.hpp"
@@ -43,7 +46,55 @@ void ensure_mpi() {
 
 HYPRE_Int keep_hierarchy(HYPRE_Solver, HYPRE_Matrix, HYPRE_Vector, HYPRE_Vector) { return 0; }
 
-class IjMatrix {
+/// The PPE matrix as hypre's ParCSR object, whichever way it was handed over.
+class HypreMatrix {
+ public:
+  virtual ~HypreMatrix() = default;
+  virtual HYPRE_ParCSRMatrix parcsr() const = 0;
+};
+
+/// One process owns every row: the matrix is ParCSR's diagonal block, copied row by row into the
+/// arrays hypre allocates, each row's diagonal entry first (the IJ interface's order, which the
+/// smoothers rely on), the others in the order given. No off-process block.
+class DirectParCsrMatrix final : public HypreMatrix {
+ public:
+  explicit DirectParCsrMatrix(const CsrMatrix &A) {
+    HYPRE_BigInt starts[2] = {0, A.rows};
+    matrix_ = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, A.rows, A.rows, starts, starts, 0, A.nonzeros(), 0);
+    if (!matrix_) throw std::runtime_error("hypre: ParCSRMatrixCreate failed");
+    check(hypre_ParCSRMatrixInitialize(matrix_), "ParCSRMatrixInitialize");
+    hypre_CSRMatrix *diag = hypre_ParCSRMatrixDiag(matrix_);
+    HYPRE_Int *row_offsets = hypre_CSRMatrixI(diag), *columns = hypre_CSRMatrixJ(diag);
+    HYPRE_Complex *values = hypre_CSRMatrixData(diag);
+    std::copy(A.row_offsets.begin(), A.row_offsets.end(), row_offsets);
+#pragma omp parallel for schedule(static) if (A.rows >= 20000)
+    for (int r = 0; r < A.rows; ++r) {
+      const int begin = A.row_offsets[r], end = A.row_offsets[r + 1];
+      int k = begin;
+      for (int e = begin; e < end; ++e)
+        if (A.columns[e] == r) {
+          columns[k] = r;
+          values[k++] = A.values[e];
+        }
+      for (int e = begin; e < end; ++e)
+        if (A.columns[e] != r) {
+          columns[k] = A.columns[e];
+          values[k++] = A.values[e];
+        }
+    }
+    hypre_ParCSRMatrixSetNumNonzeros(matrix_);
+    check(hypre_MatvecCommPkgCreate(matrix_), "MatvecCommPkgCreate");
+  }
+  ~DirectParCsrMatrix() override { hypre_ParCSRMatrixDestroy(matrix_); }
+  DirectParCsrMatrix(const DirectParCsrMatrix &) = delete;
+  DirectParCsrMatrix &operator=(const DirectParCsrMatrix &) = delete;
+  HYPRE_ParCSRMatrix parcsr() const override { return reinterpret_cast<HYPRE_ParCSRMatrix>(matrix_); }
+
+ private:
+  hypre_ParCSRMatrix *matrix_ = nullptr;
+};
+
+class IjMatrix final : public HypreMatrix {
  public:
   explicit IjMatrix(const CsrMatrix &A) {
     const HYPRE_BigInt last = A.rows - 1;
@@ -63,43 +114,37 @@ class IjMatrix {
     check(HYPRE_IJMatrixAssemble(ij_), "IJMatrixAssemble");
     check(HYPRE_IJMatrixGetObject(ij_, reinterpret_cast<void **>(&parcsr_)), "IJMatrixGetObject");
   }
-  ~IjMatrix() { HYPRE_IJMatrixDestroy(ij_); }
+  ~IjMatrix() override { HYPRE_IJMatrixDestroy(ij_); }
   IjMatrix(const IjMatrix &) = delete;
   IjMatrix &operator=(const IjMatrix &) = delete;
-  HYPRE_ParCSRMatrix parcsr() const { return parcsr_; }
+  HYPRE_ParCSRMatrix parcsr() const override { return parcsr_; }
 
  private:
   HYPRE_IJMatrix ij_ = nullptr;
   HYPRE_ParCSRMatrix parcsr_ = nullptr;
 };
 
-class IjVector {
+/// A vector of hypre's, its values copied in and out (one process owns every entry).
+class HypreVector {
  public:
-  explicit IjVector(const std::vector<double> &values) {
-    const HYPRE_BigInt last = static_cast<HYPRE_BigInt>(values.size()) - 1;
-    check(HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, last, &ij_), "IJVectorCreate");
-    check(HYPRE_IJVectorSetObjectType(ij_, HYPRE_PARCSR), "IJVectorSetObjectType");
-    check(HYPRE_IJVectorInitialize(ij_), "IJVectorInitialize");
-    indices_.resize(values.size());
-    for (std::size_t i = 0; i < values.size(); ++i) indices_[i] = static_cast<HYPRE_BigInt>(i);
-    check(HYPRE_IJVectorSetValues(ij_, static_cast<HYPRE_Int>(values.size()), indices_.data(), values.data()),
-          "IJVectorSetValues");
-    check(HYPRE_IJVectorAssemble(ij_), "IJVectorAssemble");
-    check(HYPRE_IJVectorGetObject(ij_, reinterpret_cast<void **>(&par_)), "IJVectorGetObject");
+  explicit HypreVector(const std::vector<double> &values) {
+    HYPRE_BigInt starts[2] = {0, static_cast<HYPRE_BigInt>(values.size())};
+    vector_ = hypre_ParVectorCreate(MPI_COMM_SELF, static_cast<HYPRE_BigInt>(values.size()), starts);
+    if (!vector_) throw std::runtime_error("hypre: ParVectorCreate failed");
+    check(hypre_ParVectorInitialize(vector_), "ParVectorInitialize");
+    std::copy(values.begin(), values.end(), hypre_VectorData(hypre_ParVectorLocalVector(vector_)));
   }
-  ~IjVector() { HYPRE_IJVectorDestroy(ij_); }
-  IjVector(const IjVector &) = delete;
-  IjVector &operator=(const IjVector &) = delete;
-  HYPRE_ParVector par() const { return par_; }
+  ~HypreVector() { hypre_ParVectorDestroy(vector_); }
+  HypreVector(const HypreVector &) = delete;
+  HypreVector &operator=(const HypreVector &) = delete;
+  HYPRE_ParVector par() const { return reinterpret_cast<HYPRE_ParVector>(vector_); }
   void get(std::vector<double> &values) const {
-    check(HYPRE_IJVectorGetValues(ij_, static_cast<HYPRE_Int>(values.size()), indices_.data(), values.data()),
-          "IJVectorGetValues");
+    const HYPRE_Complex *data = hypre_VectorData(hypre_ParVectorLocalVector(vector_));
+    std::copy(data, data + values.size(), values.begin());
   }
 
  private:
-  HYPRE_IJVector ij_ = nullptr;
-  HYPRE_ParVector par_ = nullptr;
-  std::vector<HYPRE_BigInt> indices_;
+  hypre_ParVector *vector_ = nullptr;
 };
 
 class HypreAmgSolver final : public LinearSolver {
@@ -118,12 +163,12 @@ class HypreAmgSolver final : public LinearSolver {
     destroy_amg();
     rebuild_ = true;
     if (s.setup_matrix.rows > 0) {
-      const IjMatrix matrix(s.setup_matrix);
+      const std::unique_ptr<HypreMatrix> matrix = hand_over(s.setup_matrix);
       const std::vector<double> zero(s.setup_matrix.rows, 0.0);
-      const IjVector b(zero), x(zero);
-      build_amg(s.setup_matrix, matrix, b, x);
+      const HypreVector b(zero), x(zero);
+      build_amg(s.setup_matrix, *matrix, b, x);
       // BoomerAMG keeps the set-up matrix as its fine level until the next solve replaces it.
-      fine_matrix_ = std::make_unique<IjMatrix>(s.setup_matrix);
+      fine_matrix_ = hand_over(s.setup_matrix);
       rebuild_ = s.rebuild_pending;
     }
     iterations_after_rebuild_ = s.iterations_after_rebuild;
@@ -132,8 +177,8 @@ class HypreAmgSolver final : public LinearSolver {
   LinearSolveReport solve(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x) override {
     LinearSolveReport report;
     const auto t0 = std::chrono::steady_clock::now();
-    auto matrix = std::make_unique<IjMatrix>(A);
-    IjVector rhs(b), solution(x);
+    std::unique_ptr<HypreMatrix> matrix = hand_over(A);
+    HypreVector rhs(b), solution(x);
     const auto ta = std::chrono::steady_clock::now();
     if (A.rows != rows_) rebuild_ = true;
     if (rebuild_) {
@@ -188,7 +233,12 @@ class HypreAmgSolver final : public LinearSolver {
   }
 
  private:
-  void build_amg(const CsrMatrix &A, const IjMatrix &matrix, const IjVector &rhs, const IjVector &solution) {
+  std::unique_ptr<HypreMatrix> hand_over(const CsrMatrix &A) const {
+    if (settings_.transfer == "ij") return std::make_unique<IjMatrix>(A);
+    return std::make_unique<DirectParCsrMatrix>(A);
+  }
+
+  void build_amg(const CsrMatrix &A, const HypreMatrix &matrix, const HypreVector &rhs, const HypreVector &solution) {
     check(HYPRE_BoomerAMGCreate(&amg_), "BoomerAMGCreate");
     HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
     HYPRE_BoomerAMGSetMaxIter(amg_, 1);  // one V-cycle per preconditioner application
@@ -212,7 +262,7 @@ class HypreAmgSolver final : public LinearSolver {
 
   LinearSolverSettings settings_;
   HYPRE_Solver amg_ = nullptr;
-  std::unique_ptr<IjMatrix> fine_matrix_;
+  std::unique_ptr<HypreMatrix> fine_matrix_;
   CsrMatrix setup_matrix_;
   int rows_ = -1;
   bool rebuild_ = true;

@@ -32,6 +32,10 @@ struct LinearSolverSettings {
   double tolerance = 1e-8;
   int max_iterations = 1000;
   double amg_rebuild_factor = 1.5;
+  /// amg: how the matrix reaches hypre — `direct` fills its ParCSR arrays (diagonal first, as
+  /// BoomerAMG's smoothers expect), `ij` goes through its IJ interface (the reference the direct
+  /// fill is tested bit-identical against, and the benchmark's "before").
+  std::string transfer = "direct";
 };
 
 /// What a solver carries from one solve to the next (the matrix its preconditioner was built

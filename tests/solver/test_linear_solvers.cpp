@@ -2,6 +2,7 @@
 // tolerance, the AMG hierarchy is reused and rebuilt as documented, and a solver restored from
 // its saved state gives the same iterates bit for bit.
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -98,6 +99,43 @@ TEST(HypreAmg, RestoredStateGivesBitIdenticalSolves) {
   second->restore(saved);
   second->solve(B, b, x2);
   EXPECT_EQ(x1, x2);
+}
+
+/// A 5-point convection–diffusion matrix: not symmetric, the diagonal in the middle of each row.
+CsrMatrix convection_diffusion(int n, double peclet) {
+  CsrMatrix A = poisson(n);
+  for (int r = 0; r < A.rows; ++r)
+    for (int k = A.row_offsets[r]; k < A.row_offsets[r + 1]; ++k) {
+      const int c = A.columns[k];
+      if (c == r - 1 || c == r - n) A.values[k] -= peclet;
+      if (c == r + 1 || c == r + n) A.values[k] += peclet;
+    }
+  return A;
+}
+
+// The ParCSR arrays filled directly (the default) against hypre's own IJ assembly: the same
+// iterations and the same solution bit for bit, for a fresh hierarchy and a reused one.
+TEST(HypreAmg, DirectParCsrFillSolvesBitIdenticallyToTheIjInterface) {
+  for (const std::string method : {"cg", "bicgstab"}) {
+    const bool symmetric = method == "cg";
+    const CsrMatrix A = symmetric ? poisson(30) : convection_diffusion(30, 0.3);
+    const CsrMatrix B = symmetric ? poisson(30, 0.02) : convection_diffusion(30, 0.35);
+    std::vector<double> b(A.rows);
+    for (int i = 0; i < A.rows; ++i) b[i] = std::cos(0.07 * i) + 0.5;
+    LinearSolverSettings s{method, "amg", 1e-9, 200, 1.5};
+    s.transfer = "ij";
+    auto via_ij = make_linear_solver(s);
+    s.transfer = "direct";
+    auto direct = make_linear_solver(s);
+    for (const CsrMatrix *M : {&A, &B}) {
+      std::vector<double> x1(A.rows, 0.0), x2(A.rows, 0.0);
+      const LinearSolveReport r1 = via_ij->solve(*M, b, x1), r2 = direct->solve(*M, b, x2);
+      EXPECT_TRUE(r1.converged) << method;
+      EXPECT_EQ(r1.iterations, r2.iterations) << method;
+      EXPECT_EQ(r1.preconditioner_rebuilt, r2.preconditioner_rebuilt) << method;
+      EXPECT_EQ(x1, x2) << method;
+    }
+  }
 }
 
 }  // namespace
