@@ -156,6 +156,7 @@ struct IsphSettings {
   double probe_interval;       ///< [s]
   double neighbour_skin;  ///< fraction of h
   int reorder_interval;  ///< steps between physical re-sorts by cell key
+  int divergence_check_interval = 10;  ///< steps between evaluations of the post-projection divergence error
   bool volume_variation;
   bool phi_weighted_viscosity;  ///< (ν/φ)∇·(φ∇u) rather than ν∇²u
   SchemeSettings schemes;       ///< HS, HL, ECS, GC, DS, … (isph/schemes/registry.cpp)

@@ -368,6 +368,7 @@ class CaseReader {
                   "positions origin + (k + ½) d_0 would lose digits (put it in or next to the domain)");
     i.neighbour_skin = s.get("neighbour_skin").nonnegative();
     i.reorder_interval = s.get("reorder_interval").integer(1, 1000000);
+    i.divergence_check_interval = s.get("divergence_check_interval").integer(1, 1000000);
     const Field cfl = s.get("cfl");
     i.cfl = cfl.positive();
     if (i.cfl > 1.0) cfl.fail("expected a Courant number in (0, 1], found " + cfl.found());

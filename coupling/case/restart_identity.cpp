@@ -60,7 +60,7 @@ void flatten(const YAML::Node &node, const std::string &path, std::map<std::stri
 const std::vector<std::string> &restart_free_keys() {
   // Trailing '.': the whole section.
   static const std::vector<std::string> keys{"description",           "isph.end_time", "isph.output_interval",
-                                             "isph.checkpoint_interval", "isph.steady_state.", "measured.",
+                                             "isph.checkpoint_interval", "isph.steady_state.", "measured.", "isph.divergence_check_interval",
                                              "reference."};
   return keys;
 }

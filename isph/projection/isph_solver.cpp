@@ -97,7 +97,9 @@ StepReport IsphSolver<dim>::advance() {
     correct_velocities(v, particles_.velocity);  // 8. corrector, then DS
     schemes_.for_each(SchemeRole::velocity_correction,
                       [&](const Scheme<dim> &scheme) { scheme.correct_velocities(v, particles_.velocity); });
-    report.max_divergence_error = max_divergence_error(v, s.divergence);
+    // A diagnostic only (it changes nothing of the state): one pair loop, every few steps.
+    if (step_ % context_.settings.divergence_check_interval == 0)
+      report.max_divergence_error = max_divergence_error(v, s.divergence);
     report.max_speed = move_particles(context_, s.prediction, s.dt, particles_);  // 9. positions
   }
   exchange_through_open_boundaries(report);  // 10. inlet and outlet

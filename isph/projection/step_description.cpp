@@ -76,6 +76,9 @@ std::vector<StageDescription> describe_step(const Case &c) {
   d.push_back({"corrector", "formulation §10.3",
                {std::string("Taylor-consistent pressure gradient") + (porous ? ", drag-consistent" : "")}});
   d.push_back({"velocity correction", "formulation §11 step 8", methods_of(c, SchemeRole::velocity_correction, "none")});
+  d.push_back({"divergence error (diagnostic)", "formulation §2.4",
+               {"max |∇·u + (1/φ) Dφ/Dt| Δt over interior fluid particles, every " +
+                std::to_string(s.divergence_check_interval) + (s.divergence_check_interval == 1 ? " step" : " steps")}});
   d.push_back({"time step", "formulation §15",
                {"Δt = min(" + number(s.cfl) + " d_0/max|u|, " + number(s.dt_max) + " s, 0.125 h²/ν, 0.25 √(h/|g|))"}});
   return d;

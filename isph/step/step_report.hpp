@@ -8,6 +8,7 @@ struct StepReport {
   double dt = 0.0;
   double max_speed = 0.0;                ///< max |u| over fluid particles after the step [m/s]
   double max_divergence_error = 0.0;     ///< max |∇·u^{k+1} + (1/φ) Dφ/Dt| Δt over interior fluid particles
+                                         ///< (0 on steps between isph.divergence_check_interval)
   int surface_particles = 0;
   LinearSolveReport ppe;
   bool neighbours_rebuilt = false;

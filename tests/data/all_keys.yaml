@@ -68,6 +68,7 @@ isph:
   lattice_origin: [0.0, 0.0]
   neighbour_skin: 0.15
   reorder_interval: 10
+  divergence_check_interval: 5
   cfl: 0.25
   dt_max: 1.0e-3
   end_time: 2.0

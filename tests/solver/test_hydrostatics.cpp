@@ -84,5 +84,23 @@ TEST(SchemeSwitches, GradientCorrectionRemovesTheHydrostaticImbalance) {
   }
 }
 
+// The post-projection divergence error is a diagnostic (isph.divergence_check_interval): evaluated
+// on every N-th step only, and whether it is evaluated changes nothing of the state.
+TEST(DivergenceCheck, EveryNthStepAndTheStateIsUnchanged) {
+  SolverRun every(tank_case(0.4, 0.2, 0.02), {"isph.divergence_check_interval=1"});
+  SolverRun third(tank_case(0.4, 0.2, 0.02), {"isph.divergence_check_interval=3"});
+  for (int k = 0; k < 9; ++k) {
+    const StepReport a = every.solver->advance(), b = third.solver->advance();
+    EXPECT_GT(a.max_divergence_error, 0.0) << "step " << k;
+    if (k % 3 == 0)
+      EXPECT_EQ(b.max_divergence_error, a.max_divergence_error) << "step " << k;
+    else
+      EXPECT_EQ(b.max_divergence_error, 0.0) << "step " << k;
+  }
+  EXPECT_EQ(every.particles().position, third.particles().position);
+  EXPECT_EQ(every.particles().velocity, third.particles().velocity);
+  EXPECT_EQ(every.particles().pressure, third.particles().pressure);
+}
+
 }  // namespace
 }  // namespace isph
