@@ -712,13 +712,9 @@ Case load_case_from_text(const std::string &yaml, const std::string &file, const
   source.schema = &schema;
   source.file = file;
   YAML::Node root;
-  check_yaml_restrictions(yaml, source);
+  check_yaml_restrictions(yaml, source);  // also: one document at most
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
-    if (documents.size() > 1)
-      throw CaseError(source.locate("", documents[1].Mark()), "",
-                      "a second YAML document; a case file holds one (remove the '---' and what follows, or merge them)");
-    if (!documents.empty()) root = documents.front();
+    root = YAML::Load(yaml);
   } catch (const YAML::ParserException &e) {
     throw CaseError(source.locate("", e.mark), "", "invalid YAML: " + e.msg);
   }

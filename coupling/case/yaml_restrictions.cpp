@@ -34,7 +34,10 @@ class Restrictions : public YAML::EventHandler {
   }
   std::size_t last_position() const { return last_; }
 
-  void OnDocumentStart(const YAML::Mark &) override {}
+  void OnDocumentStart(const YAML::Mark &) override {
+    ++documents_;
+    first_node_ = true;
+  }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark &mark, YAML::anchor_t) override { seen(mark); }
   void OnAlias(const YAML::Mark &mark, YAML::anchor_t) override {
@@ -55,11 +58,25 @@ class Restrictions : public YAML::EventHandler {
   void OnMapEnd() override {}
 
  private:
-  void seen(const YAML::Mark &mark) { last_ = static_cast<std::size_t>(std::max(mark.pos, 0)); }
+  void seen(const YAML::Mark &mark) {
+    const auto at = static_cast<std::size_t>(std::max(mark.pos, 0));
+    if (documents_ > 1 && first_node_) {
+      // yaml-cpp 0.7 does not consume a token it cannot place (a ',' outside a flow collection) and
+      // reports an empty document at it again and again (yaml-cpp issue #1040): a "second
+      // document" that starts where the first one was is that token.
+      if (at <= last_ && at < text_.size())
+        fail(mark, std::string("invalid YAML: unexpected '") + text_[at] + "'");
+      fail(mark, "a second YAML document; a case file holds one (remove the '---' and what follows, or merge them)");
+    }
+    first_node_ = false;
+    last_ = at;
+  }
 
   const std::string &text_;
   const CaseSource &source_;
   std::size_t last_ = 0;
+  int documents_ = 0;
+  bool first_node_ = false;
 };
 
 /// The mark of a byte offset of the text.

@@ -105,7 +105,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "isph seepage: -o: '" + dam_break + "' exists and is not a directory"}),
     [](const testing::TestParamInfo<Hostile> &i) { return std::string(i.param.name); });
 
-// Case files that are not one clean document: a second YAML document, a name that is not UTF-8,
+// Case files that are not one clean document: a second YAML document, a stray ',', a name that is not UTF-8,
 // control characters in an override — each one line naming where.
 TEST(HostileCaseFiles, AreOneLineExitTwo) {
   const fs::path dir = fresh_directory("hostile_files");
@@ -115,6 +115,10 @@ TEST(HostileCaseFiles, AreOneLineExitTwo) {
   std::ofstream(dir / "two.yaml") << text << "---\nname: second\n";
   std::ofstream(dir / "latin1.yaml") << "name: caf\xe9\n" << text.substr(text.find('\n', text.find("name:")) + 1);
   std::ofstream(dir / "latin1_key.yaml") << text << "\xff: 1\n";
+  // yaml-cpp 0.7 repeats an empty document forever at a ',' it cannot place (found by the fuzzer in
+  // a binary file beginning " ,"): refused at the comma.
+  std::ofstream(dir / "comma.yaml") << " ,\xb9\x8c\n";
+  std::ofstream(dir / "comma_second.yaml") << text << "---\n,\n";
   const auto expect = [&](const std::vector<std::string> &args, const std::string &message) {
     const auto r = run_isph(args);
     EXPECT_EQ(r.code, exit_code::bad_input) << r.err;
@@ -122,6 +126,8 @@ TEST(HostileCaseFiles, AreOneLineExitTwo) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   };
   expect({"check", (dir / "two.yaml").string()}, "a second YAML document; a case file holds one");
+  expect({"check", (dir / "comma.yaml").string()}, "comma.yaml:1:2: invalid YAML: unexpected ','");
+  expect({"check", (dir / "comma_second.yaml").string()}, "a second YAML document; a case file holds one");
   expect({"check", (dir / "latin1.yaml").string()}, "latin1.yaml:1:7: name: expected UTF-8 text without control characters");
   // A key that is not UTF-8 is echoed as \xNN (found by the mutation fuzzer): the line stays text.
   expect({"check", (dir / "latin1_key.yaml").string()}, ": \\xff: unknown key '\\xff'");
