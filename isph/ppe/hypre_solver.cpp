@@ -163,12 +163,12 @@ class HypreAmgSolver final : public LinearSolver {
     destroy_amg();
     rebuild_ = true;
     if (s.setup_matrix.rows > 0) {
-      const std::unique_ptr<HypreMatrix> matrix = hand_over(s.setup_matrix);
+      std::unique_ptr<HypreMatrix> matrix = hand_over(s.setup_matrix);
       const std::vector<double> zero(s.setup_matrix.rows, 0.0);
       const HypreVector b(zero), x(zero);
       build_amg(s.setup_matrix, *matrix, b, x);
       // BoomerAMG keeps the set-up matrix as its fine level until the next solve replaces it.
-      fine_matrix_ = hand_over(s.setup_matrix);
+      fine_matrix_ = std::move(matrix);
       rebuild_ = s.rebuild_pending;
     }
     iterations_after_rebuild_ = s.iterations_after_rebuild;
