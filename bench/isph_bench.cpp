@@ -79,8 +79,17 @@ int main(int argc, char **argv) {
 
   const auto set_up = Clock::now();
   const isph::Case c = isph::load_case(case_path(case_name), overrides);
-  isph::IsphSolver<2> solver(c, initial_particles(c));
-  const double setup_seconds = seconds_since(set_up);
+  auto particles = initial_particles(c);
+  const auto construct = Clock::now();
+  isph::IsphSolver<2> solver(c, std::move(particles));
+  const double setup_seconds = seconds_since(set_up), construct_seconds = seconds_since(construct);
+  const auto &table = solver.skeleton_table_accuracy();
+  std::cerr << "set-up " << setup_seconds << " s, of which the solver " << construct_seconds << " s";
+  if (table.nodes > 0)
+    std::cerr << " (skeleton table: spacing " << table.spacing << " m, " << table.nodes << " nodes, "
+              << static_cast<double>(table.bytes) / 1048576.0 << " MiB, |Δφ| ≤ " << table.max_phi_error << " at "
+              << table.samples << " checks)";
+  std::cerr << "\n";
   for (int k = 0; k < warmup; ++k) solver.advance();
 
   isph::StepReport total;

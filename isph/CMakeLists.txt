@@ -26,7 +26,7 @@ add_library(isph_solver
   neighbours/cell_index.cpp neighbours/neighbour_list.cpp neighbours/neighbour_search.cpp
   kernel/lattice_sums.cpp kernel/lattice_table.cpp
   step/step_context.cpp
-  porous/porous_state.cpp porous/skeleton_field.cpp
+  porous/porous_state.cpp porous/skeleton_field.cpp porous/skeleton_table.cpp
   boundaries/wall_extrapolation.cpp boundaries/open_boundaries.cpp
   operators/kernel_sums.cpp operators/velocity_divergence.cpp
   free_surface/free_surface.cpp

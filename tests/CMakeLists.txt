@@ -37,7 +37,7 @@ isph_test(test_verification
 
 # Verification of the mixture-theory porous physics.
 isph_test(test_porous
-  SOURCES porous/test_porous_channels.cpp porous/test_porous_state.cpp porous/test_unsaturated_filling.cpp
+  SOURCES porous/test_porous_channels.cpp porous/test_porous_state.cpp porous/test_skeleton_table.cpp porous/test_unsaturated_filling.cpp
   LIBRARIES isph_solver isph_setup)
 
 isph_test(test_isph

@@ -143,6 +143,12 @@ enum class InitialState {
   seepage,  ///< the FE steady state: reservoir to the FE upstream level, the dam below its phreatic line
 };
 
+/// Where the fluid particles' skeleton sums come from (isph/porous/skeleton_table.hpp).
+enum class SkeletonSums {
+  table,   ///< tabulated once, interpolated
+  direct,  ///< summed over the skeleton points every step
+};
+
 struct IsphSettings {
   double particle_spacing;  ///< d_0 [m]
   double skeleton_spacing;  ///< d_s [m] (defaults to d_0/2)
@@ -161,6 +167,7 @@ struct IsphSettings {
   bool phi_weighted_viscosity;  ///< (ν/φ)∇·(φ∇u) rather than ν∇²u
   SchemeSettings schemes;       ///< HS, HL, ECS, GC, DS, … (isph/schemes/registry.cpp)
   InitialState initial_state = InitialState::regions;
+  SkeletonSums skeleton_sums = SkeletonSums::table;
   SteadyStateSettings steady_state;
   FreeSurfaceSettings free_surface;
   PpeSettings ppe;

@@ -382,6 +382,8 @@ class CaseReader {
     i.probe_interval = probe.defined() ? probe.positive() : std::min(0.1, i.output_interval);
     i.volume_variation = s.get("volume_variation").boolean();
     i.phi_weighted_viscosity = s.get("viscous_form").choice({"phi_weighted", "plain"}) == "phi_weighted";
+    i.skeleton_sums = s.get("skeleton_sums").choice({"table", "direct"}) == "direct" ? SkeletonSums::direct
+                                                                                  : SkeletonSums::table;
     i.initial_state = s.get("initial_state").choice({"regions", "seepage"}) == "seepage" ? InitialState::seepage
                                                                                        : InitialState::regions;
     const Field steady = s.section("steady_state");

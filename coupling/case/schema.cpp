@@ -77,6 +77,7 @@ const CaseSchema &shared_case_schema() {
     {"isph.free_surface.shepard_threshold", "number", "-", "0.98", "… and Γ_i/Γ_lat below this"},
     {"isph.free_surface.isolated_threshold", "number", "-", "0.2", "isolated (splash) particle if λ_min(B_i) is at most this"},
     {"isph.free_surface.band_eigenvalue", "number", "-", "0.8", "interior particles next to the surface with λ_min(B_i) below this take the extrapolated surface pressure (0: no band)"},
+    {"isph.skeleton_sums", "choice", "-", "table", "how fluid particles get the skeleton sums behind φ, Dφ/Dt and the closure blend: table (tabulated once on a background grid of spacing h/16, bicubic Hermite, checked at set-up to |Δφ| ≤ 1e-5 against direct sums; docs/performance.md) or direct (summed over each particle's skeleton points every step)"},
     {"isph.initial_state", "choice", "-", "regions", "water at t = 0: regions (the fluid regions; a dam with an inflow starts from an empty reservoir) or seepage (the FE steady state of `isph seepage`: reservoir to the FE upstream level, the dam below the phreatic line, at rest, FE pressure head; docs/open-boundaries.md)"},
     {"isph.steady_state.window", "number", "s", "50", "cases with an inflow: running means of every probe over this window (formulation §14.3)"},
     {"isph.steady_state.tolerance", "number", "m", "1.0e-3", "steady when every probe's running mean changes less than this from one window to the next ..."},

@@ -17,7 +17,10 @@ constexpr std::size_t parallel_threshold = 4096;
 template <int dim>
 class CellIndex {
  public:
-  void build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position);
+  /// With `member`, only the particles it marks are found by the queries; the others follow them in
+  /// `order()` (by cell key too), so a re-sort groups them at the end and no query steps over them.
+  void build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
+             const std::vector<std::uint8_t> *member = nullptr);
 
   /// Cell indices of particle i at the build.
   const std::array<long, dim> &cell(std::size_t i) const { return cell_[i]; }

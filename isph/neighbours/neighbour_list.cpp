@@ -30,7 +30,7 @@ void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<
                                const std::vector<std::uint8_t> &wanted, double radius,
                                const std::vector<std::uint8_t> *candidate) {
   const std::size_t n = position.size();
-  cells_.build(grid, position);
+  cells_.build(grid, position, candidate);  // the cells hold the candidates only
   const auto cells_around = stencil<dim>();
   const double r2 = radius * radius;
   auto visit = [&](std::size_t i, auto &&emit) {
@@ -38,7 +38,7 @@ void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<
       std::array<long, dim> c = cells_.cell(i);
       for (int d = 0; d < dim; ++d) c[d] += offset[d];
       cells_.for_each_in_cell(grid, c, [&](std::uint32_t j) {
-        if (j == i || (candidate && !(*candidate)[j])) return;
+        if (j == i) return;
         if (grid.displacement(position[i], position[j]).squaredNorm() < r2) emit(j);
       });
     }

@@ -27,7 +27,8 @@ class NeighbourList {
   const std::uint32_t *end(std::size_t i) const { return indices_.data() + offsets_[i + 1]; }
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
 
-  /// The particle order by cell key (stable): the permutation a physical re-sort applies.
+  /// The particle order by cell key (stable), the candidates first: the permutation a physical
+  /// re-sort applies (it moves particles that are no one's neighbour, the skeleton, to the end).
   const std::vector<std::uint32_t> &cell_order() const { return cells_.order(); }
 
   /// Largest displacement since the build, for the skin test.

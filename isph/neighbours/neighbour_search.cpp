@@ -26,7 +26,8 @@ void NeighbourSearch<dim>::build(const StepContext<dim> &context, const Particle
     skeleton[i] = p.kind[i] == ParticleKind::skeleton;
   }
   all_.build(context.grid, p.position, wanted, context.search_radius, &wanted);
-  if (!context.medium.empty()) skeleton_.build(context.grid, p.position, fluid, context.search_radius, &skeleton);
+  if (!context.medium.empty() && context.settings.skeleton_sums == SkeletonSums::direct)
+    skeleton_.build(context.grid, p.position, fluid, context.search_radius, &skeleton);
 }
 
 template class NeighbourSearch<2>;

@@ -1,7 +1,8 @@
 #pragma once
 // Neighbour upkeep (formulation §11 steps 1 and 5): the Verlet lists of a step — fluid, wall, dummy
-// and buffer particles among themselves, and fluid particles to the skeleton points separately
-// (only the fluid fraction needs them, and there are many of them). They are rebuilt when some
+// and buffer particles among themselves, and, with `isph.skeleton_sums: direct`, fluid particles to
+// the skeleton points separately (only the fluid fraction needs them, and there are many of them;
+// by default the skeleton table replaces them). They are rebuilt when some
 // particle has moved more than half the skin, or when forced (start, restart). Every
 // `reorder_interval` steps the particles are physically re-sorted by cell key, which keeps pair
 // loops streaming through memory; tying the re-sort to the step count (not to the list history)

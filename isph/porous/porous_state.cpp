@@ -4,6 +4,7 @@
 #include <array>
 
 #include "isph/neighbours/pair_loop.hpp"
+#include "isph/porous/skeleton_table.hpp"
 
 namespace isph {
 
@@ -39,18 +40,55 @@ PorousSample porous_sample(const PorousMedium &medium, const SkeletonSum &sum, d
   return s;
 }
 
+namespace {
+
+/// The state of fluid particle i from its skeleton sums and −Σ φ_p,j V_s,j (F/r) r_ij·u_i = −∇S·u_i.
+template <int dim>
+void store_porous_state(const StepContext<dim> &context, std::size_t i, const SkeletonSum &sum, double rate,
+                        ParticleSet<dim> &p, PorousRates &rates) {
+  const PorousSample s = porous_sample(context.medium, sum, context.nu, context.gravity.norm());
+  p.volume_fraction[i] = s.phi;
+  p.volume[i] = context.volume_variation() ? context.V0 / s.phi : context.V0;
+  p.mass[i] = context.rho0 * p.volume[i];
+  rates.phi_rate[i] = rate / context.medium.skeleton_shepard;
+  p.material[i] = s.material;
+  rates.drag_c1[i] = s.resistance.c1;
+  rates.drag_c2[i] = s.resistance.c2;
+}
+
+/// Sizes `rates`; false in clear water (φ = 1, V = V_0 as laid out).
+template <int dim>
+bool start_porous_state(const StepContext<dim> &context, std::size_t n, PorousRates &rates) {
+  rates.phi_rate.assign(n, 0.0);
+  rates.drag_c1.assign(n, 0.0);
+  rates.drag_c2.assign(n, 0.0);
+  return !context.medium.empty();
+}
+
+}  // namespace
+
+template <int dim>
+void evaluate_porous_state(const StepContext<dim> &context, const SkeletonTable<dim> &table,
+                           const std::vector<Vec<dim>> &u, ParticleSet<dim> &p, PorousRates &rates) {
+  const std::size_t n = p.size();
+  if (!start_porous_state(context, n, rates)) return;
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    SkeletonSum sum;
+    Vec<dim> grad_solid;
+    table.sample(p.position[i], sum, grad_solid);
+    store_porous_state(context, i, sum, -grad_solid.dot(u[i]), p, rates);
+  }
+}
+
 template <int dim>
 void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<dim> &skeleton,
                            const std::vector<Vec<dim>> &u, ParticleSet<dim> &p, PorousRates &rates) {
   const std::size_t n = p.size();
-  rates.phi_rate.assign(n, 0.0);
-  rates.drag_c1.assign(n, 0.0);
-  rates.drag_c2.assign(n, 0.0);
+  if (!start_porous_state(context, n, rates)) return;
   const PorousMedium &medium = context.medium;
-  if (medium.empty()) return;  // clear water: φ = 1, V = V_0 as laid out
   const auto &kernel = context.kernel;
-  const double V0 = context.V0, g = context.gravity.norm(), gamma_s = medium.skeleton_shepard;
-  const bool variable = context.volume_variation();
   const auto &x = p.position;
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
@@ -61,17 +99,12 @@ void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<
       sum.add(medium, p.material[j], p.volume[j], kernel.W(d));
       rate -= medium.materials[p.material[j]].solid_fraction * p.volume[j] * kernel.F_over_r(d) * r.dot(u[i]);
     });
-    const PorousSample s = porous_sample(medium, sum, context.nu, g);
-    p.volume_fraction[i] = s.phi;
-    p.volume[i] = variable ? V0 / s.phi : V0;
-    p.mass[i] = context.rho0 * p.volume[i];
-    rates.phi_rate[i] = rate / gamma_s;
-    p.material[i] = s.material;
-    rates.drag_c1[i] = s.resistance.c1;
-    rates.drag_c2[i] = s.resistance.c2;
+    store_porous_state(context, i, sum, rate, p, rates);
   }
 }
 
+template void evaluate_porous_state(const StepContext<2> &, const SkeletonTable<2> &, const std::vector<Vec<2>> &,
+                                    ParticleSet<2> &, PorousRates &);
 template void evaluate_porous_state(const StepContext<2> &, const NeighbourList<2> &, const std::vector<Vec<2>> &,
                                     ParticleSet<2> &, PorousRates &);
 

@@ -52,8 +52,16 @@ struct PorousRates {
   std::vector<double> drag_c2;   ///< quadratic drag coefficient c2 [1/m]
 };
 
+template <int dim>
+class SkeletonTable;
+
 /// Writes φ, V, m and the material of the fluid particles and `rates`; `u` is the velocity the
-/// particles move with (it enters Dφ/Dt only). `skeleton` lists each fluid particle's skeleton points.
+/// particles move with (it enters Dφ/Dt only). The sums come from the skeleton table
+/// (porous/skeleton_table.hpp: Dφ/Dt = −(1/Γ_s) ∇S·u with S the solid sum, the same Eq. 17) ...
+template <int dim>
+void evaluate_porous_state(const StepContext<dim> &context, const SkeletonTable<dim> &table,
+                           const std::vector<Vec<dim>> &u, ParticleSet<dim> &particles, PorousRates &rates);
+/// ... or directly from each fluid particle's skeleton points, listed in `skeleton`.
 template <int dim>
 void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<dim> &skeleton,
                            const std::vector<Vec<dim>> &u, ParticleSet<dim> &particles, PorousRates &rates);

@@ -1,5 +1,7 @@
 #include "isph/porous/skeleton_field.hpp"
 
+#include <algorithm>
+
 namespace isph {
 
 template <int dim>
@@ -16,16 +18,27 @@ SkeletonField<dim>::SkeletonField(const StepContext<dim> &context, const Particl
 }
 
 template <int dim>
-PorousSample SkeletonField<dim>::at(const Vec<dim> &x) const {
-  SkeletonSum sum;
-  if (!medium_.empty()) {
-    const double support = kernel_.support();
-    cells_.for_each_near(grid_, x, [&](std::uint32_t j) {
-      const double d = grid_.displacement(x, position_[j]).norm();
-      if (d < support) sum.add(medium_, material_[j], volume_[j], kernel_.W(d));
-    });
-  }
-  return porous_sample(medium_, sum, nu_, g_);
+SkeletonSum SkeletonField<dim>::sum(const Vec<dim> &x, Vec<dim> *grad_solid) const {
+  SkeletonSum s;
+  if (grad_solid) grad_solid->setZero();
+  for_each_near(x, [&](int material, double volume, const Vec<dim> &r, double d) {
+    s.add(medium_, material, volume, kernel_.W(d));
+    if (grad_solid) *grad_solid += (medium_.materials[material].solid_fraction * volume * kernel_.F_over_r(d)) * r;
+  });
+  return s;
+}
+
+template <int dim>
+Box<dim> SkeletonField<dim>::bounds() const {
+  Box<dim> b{Vec<dim>::Zero(), Vec<dim>::Zero()};
+  if (position_.empty()) return b;
+  b.min = b.max = position_.front();
+  for (const Vec<dim> &x : position_)
+    for (int d = 0; d < dim; ++d) {
+      b.min[d] = std::min(b.min[d], x[d]);
+      b.max[d] = std::max(b.max[d], x[d]);
+    }
+  return b;
 }
 
 template class SkeletonField<2>;

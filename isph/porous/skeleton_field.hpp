@@ -4,6 +4,8 @@
 // the continuum reference needs to run with the particles' porosity instead of sharp zone faces
 // (seepage-reference §9 V7, §12.7): the FE then sees the same 2h-wide transition bands, so that the
 // difference between the two FE runs is the part of an ISPH–FE gap that comes from the smoothing.
+// The sums are direct (every skeleton point within the support); the skeleton table is built and
+// checked with them.
 #include <vector>
 
 #include "isph/neighbours/cell_index.hpp"
@@ -20,7 +22,30 @@ class SkeletonField {
   SkeletonField(const StepContext<dim> &context, const ParticleSet<dim> &particles);
 
   /// φ, the dominant material and the blended c1, c2, a, b at x (by the sums of porous_state.hpp).
-  PorousSample at(const Vec<dim> &x) const;
+  PorousSample at(const Vec<dim> &x) const { return porous_sample(medium_, sum(x), nu_, g_); }
+
+  /// The skeleton sums at x; with `grad_solid`, also ∇ of the solid sum.
+  SkeletonSum sum(const Vec<dim> &x, Vec<dim> *grad_solid = nullptr) const;
+
+  /// Calls f(material, V_s,j, r = x_j − x, |r|) for every skeleton point j within the support of x.
+  template <typename F>
+  void for_each_near(const Vec<dim> &x, F &&f) const {
+    if (medium_.empty()) return;
+    const double support = kernel_.support();
+    cells_.for_each_near(grid_, x, [&](std::uint32_t j) {
+      const Vec<dim> r = grid_.displacement(x, position_[j]);
+      const double d = r.norm();
+      if (d < support) f(material_[j], volume_[j], r, d);
+    });
+  }
+
+  /// The skeleton points' bounding box (empty medium: a zero box).
+  Box<dim> bounds() const;
+  const std::vector<Vec<dim>> &positions() const { return position_; }
+  int material(std::size_t j) const { return material_[j]; }
+  double volume(std::size_t j) const { return volume_[j]; }
+  const PorousMedium &medium() const { return medium_; }
+  const WendlandQuintic<dim> &kernel() const { return kernel_; }
 
  private:
   WendlandQuintic<dim> kernel_;

@@ -52,8 +52,19 @@ IsphSolver<dim>::IsphSolver(const Case &c, ParticleSet<dim> particles)
       linear_solver_(make_linear_solver(linear_solver_settings(c.isph.ppe))),
       particles_(std::move(particles)) {
   for (const std::uint64_t id : particles_.id) next_id_ = std::max(next_id_, id + 1);
+  if (!context_.medium.empty() && context_.settings.skeleton_sums == SkeletonSums::table) {
+    skeleton_table_ = SkeletonTable<dim>(context_, particles_);
+    const auto &a = skeleton_table_.accuracy();
+    if (a.max_phi_error > SkeletonTable<dim>::phi_tolerance) {
+      std::ostringstream m;
+      m << "the skeleton table misses its bound: |Δφ| = " << a.max_phi_error << " > "
+        << SkeletonTable<dim>::phi_tolerance << " at spacing " << a.spacing
+        << " m against the direct sums (an unusual skeleton layout); use 'direct'";
+      c.fail("isph.skeleton_sums", m.str());
+    }
+  }
   neighbours_.update(context_, particles_, false);
-  evaluate_porous_state(context_, neighbours_.skeleton(), particles_.velocity, particles_, state_.porous);
+  evaluate_porous(particles_.velocity);
   neighbours_.force_rebuild();  // the first step builds its lists as a restart does
 }
 
@@ -132,13 +143,22 @@ void IsphSolver<dim>::update_neighbours(bool resort_due, StepReport &report) {
   report.neighbours_rebuilt |= update.rebuilt;
 }
 
+/// φ, V, m, Dφ/Dt and the drag of the fluid particles at their current positions.
+template <int dim>
+void IsphSolver<dim>::evaluate_porous(const std::vector<Vec<dim>> &u_kinematic) {
+  if (context_.settings.skeleton_sums == SkeletonSums::table)
+    evaluate_porous_state(context_, skeleton_table_, u_kinematic, particles_, state_.porous);
+  else
+    evaluate_porous_state(context_, neighbours_.skeleton(), u_kinematic, particles_, state_.porous);
+}
+
 /// The porous state, the wall extrapolation and the kernel sums of the current positions.
 template <int dim>
 void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic,
                                      bool with_ghosts, StepReport &report) {
   {
     Stopwatch porous(report.t_porous);
-    evaluate_porous_state(context_, neighbours_.skeleton(), u_kinematic, particles_, state_.porous);
+    evaluate_porous(u_kinematic);
   }
   extrapolate_to_walls(context_, neighbours_.all(), particles_, u_source, u_kinematic, with_ghosts, state_.walls);
   compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums);

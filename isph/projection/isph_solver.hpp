@@ -12,6 +12,7 @@
 #include "isph/diagnostics/probes.hpp"
 #include "isph/ppe/linear_solver.hpp"
 #include "isph/ppe/pressure_equation.hpp"
+#include "isph/porous/skeleton_table.hpp"
 #include "isph/schemes/registry.hpp"
 #include "isph/step/step_failure.hpp"
 #include "isph/step/step_report.hpp"
@@ -32,6 +33,8 @@ class IsphSolver {
   long step() const { return step_; }
   const ParticleSet<dim> &particles() const { return particles_; }
   double smoothing_length() const { return context_.kernel.h(); }
+  /// The skeleton table's spacing and measured error (empty in clear water or with direct sums).
+  const typename SkeletonTable<dim>::Accuracy &skeleton_table_accuracy() const { return skeleton_table_.accuracy(); }
   /// Sums over the clear-water lattice (formulation §6.4).
   const LatticeSums &lattice() const { return context_.clear_water; }
 
@@ -64,6 +67,7 @@ class IsphSolver {
  private:
   StepView<dim> view() const { return {context_, neighbours_, particles_, state_}; }
   void update_neighbours(bool resort_due, StepReport &report);
+  void evaluate_porous(const std::vector<Vec<dim>> &u_kinematic);
   void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts,
                       StepReport &report);
   void solve_pressure(StepReport &report);
@@ -78,6 +82,7 @@ class IsphSolver {
   PressureEquation<dim> pressure_equation_;
   std::unique_ptr<LinearSolver> linear_solver_;
   ParticleSet<dim> particles_;
+  SkeletonTable<dim> skeleton_table_;
   StepState<dim> state_;
   double time_ = 0.0;
   long step_ = 0;

@@ -41,6 +41,10 @@ std::vector<StageDescription> describe_step(const Case &c) {
     d.push_back({"porous state", "formulation §3–§5, §10.1",
                  {"φ, Dφ/Dt and V = V_0/φ by summation over the skeleton — the method paper, Eqs. 7, 8, 17" +
                       std::string(s.volume_variation ? "" : " (constant volume V_0: volume_variation false)"),
+                  s.skeleton_sums == SkeletonSums::table
+                      ? "the skeleton sums tabulated once on a grid of spacing h/16 and read by bicubic Hermite "
+                        "interpolation, |Δφ| ≤ 1e-5 checked at set-up (skeleton_sums: table)"
+                      : "the skeleton sums over each fluid particle's skeleton points every step (skeleton_sums: direct)",
                   "drag c1, c2 from the closure of each material, blended by skeleton share (formulation §3.2, §3.6)"}});
   d.push_back({"walls", "formulation §13.2",
                {"pressure extrapolated to wall particles and substituted into the PPE — Adami, Hu & Adams (2012), "

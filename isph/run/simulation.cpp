@@ -237,6 +237,12 @@ class Run {
          << solver.particles().size() << " particles, h = " << solver.smoothing_length() << " m, " << thread_count()
          << " thread(s), to t = " << case_.isph.end_time << " s"
          << (options_.restart ? " (restarted at t = " + std::to_string(solver.time()) + " s)" : "") << "\n";
+    const auto &table = solver.skeleton_table_accuracy();
+    if (table.nodes > 0)
+      out_ << "skeleton table: spacing " << table.spacing << " m, " << table.nodes << " nodes ("
+           << std::setprecision(3) << static_cast<double>(table.bytes) / 1048576.0 << " MiB), |Δφ| ≤ "
+           << table.max_phi_error << " against the direct sums at " << table.samples << " points\n"
+           << std::setprecision(6);
   }
 
   void print_progress(const IsphSolver<2> &solver, const StepReport &report, double steps_per_second) {

@@ -77,6 +77,7 @@ isph:
   probe_interval: 0.01
   volume_variation: true
   viscous_form: plain
+  skeleton_sums: direct
   initial_state: regions
   steady_state: {window: 2.0, tolerance: 2.0e-3, discharge_tolerance: 0.02, stop: false}
   schemes: {HS: true, HL: true, ECS: true, GC: true, DS: false, density_relaxation: 0.02}

@@ -154,7 +154,9 @@ namespace {
 // 1e-14) and material, and deep in each layer the closure of that layer's porosity (to the lattice
 // ripple of φ, 1e-4 relative: 1e-3 on a and b).
 TEST(SkeletonField, IsThePorousStateOfTheParticlesAtTheirPositions) {
-  testing_support::SolverRun run(read(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml"));
+  // With direct sums the particles' state is the field's own sum (the table: test_skeleton_table.cpp).
+  testing_support::SolverRun run(read(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml"),
+                                 {"isph.skeleton_sums=direct"});
   const ParticleSet<2> &p = run.particles();
   const StepContext<2> context(run.c);
   const SkeletonField<2> field(context, p);
