@@ -21,7 +21,7 @@ void extrapolate_to_walls(const StepContext<dim> &context, const NeighbourList<d
   if (with_ghosts) walls.u_ghost.assign(n, Vec<dim>::Zero());
   const double support = context.kernel.support();
 
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < n; ++b) {
     if (!is_boundary(p.kind[b])) continue;
     std::uint64_t k = walls.offsets[b];
@@ -72,7 +72,7 @@ template <int dim>
 void set_wall_pressures(const WallState<dim> &walls, ParticleSet<dim> &particles) {
   const std::size_t n = particles.size();
   auto &p = particles.pressure;
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < n; ++b) {
     if (!is_boundary(particles.kind[b])) continue;
     double value = walls.hydrostatic[b];

@@ -9,7 +9,7 @@ void CellIndex<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<dim>
   const std::uint64_t keys = grid.key_count(), buckets = member ? 2 * keys : keys;
   key_.resize(n);
   cell_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     cell_[i] = grid.cell_of(position[i]);
     key_[i] = grid.key_of_cell(cell_[i]) + (member && !(*member)[i] ? keys : 0);

@@ -13,6 +13,10 @@ namespace isph {
 /// Particle loops run in parallel only above this size: below it the fork/join of an OpenMP
 /// region costs more than the loop (and much more when a core is shared).
 constexpr std::size_t parallel_threshold = 4096;
+/// Per-particle loops hand their threads chunks of this many particles in turn (schedule(static,
+/// particle_chunk)): the work per particle is far from uniform along the arrays (the skeleton, which
+/// no loop works on, sits at their end after a re-sort), and contiguous halves left one thread idle.
+constexpr int particle_chunk = 256;
 
 template <int dim>
 class CellIndex {

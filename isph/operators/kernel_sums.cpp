@@ -31,7 +31,7 @@ void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<di
   sums.lambda_min.assign(n, 1.0);
   sums.normal.assign(n, Vec<dim>::Zero());
   sums.neighbour_count.assign(n, 0);
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     double gamma = V[i] * kernel.W(0.0);

@@ -72,7 +72,7 @@ void evaluate_porous_state(const StepContext<dim> &context, const SkeletonTable<
                            const std::vector<Vec<dim>> &u, ParticleSet<dim> &p, PorousRates &rates) {
   const std::size_t n = p.size();
   if (!start_porous_state(context, n, rates)) return;
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     SkeletonSum sum;
@@ -90,7 +90,7 @@ void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<
   const PorousMedium &medium = context.medium;
   const auto &kernel = context.kernel;
   const auto &x = p.position;
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     SkeletonSum sum;

@@ -20,7 +20,7 @@ void predict(const StepContext<dim> &context, const NeighbourList<dim> &neighbou
   u_star = u;
   prediction.drag_factor.assign(n, 1.0);
   prediction.drag_acceleration.assign(n, Vec<dim>::Zero());
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     Vec<dim> laplacian = Vec<dim>::Zero();
@@ -39,7 +39,7 @@ void predict(const StepContext<dim> &context, const NeighbourList<dim> &neighbou
   }
   prediction.x_old = x;
   prediction.u_old = u;
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i)
     if (p.kind[i] == ParticleKind::fluid || p.kind[i] == ParticleKind::buffer)
       x[i] = context.grid.wrap(prediction.x_old[i] + dt * u_star[i]);
