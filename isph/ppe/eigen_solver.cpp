@@ -3,6 +3,7 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
+#include <unsupported/Eigen/IterativeSolvers>
 
 #include "isph/ppe/linear_solver.hpp"
 
@@ -49,12 +50,14 @@ class EigenJacobiSolver final : public LinearSolver {
 
 using JacobiCg = Eigen::ConjugateGradient<RowMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>;
 using JacobiBicgstab = Eigen::BiCGSTAB<RowMatrix, Eigen::DiagonalPreconditioner<double>>;
+using JacobiGmres = Eigen::GMRES<RowMatrix, Eigen::DiagonalPreconditioner<double>>;
 
 }  // namespace
 
 std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverSettings &settings) {
   if (settings.preconditioner == "amg") return make_hypre_solver(settings);
   if (settings.method == "cg") return std::make_unique<EigenJacobiSolver<JacobiCg>>(settings);
+  if (settings.method == "gmres") return std::make_unique<EigenJacobiSolver<JacobiGmres>>(settings);
   return std::make_unique<EigenJacobiSolver<JacobiBicgstab>>(settings);
 }
 

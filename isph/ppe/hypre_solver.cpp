@@ -1,4 +1,4 @@
-// hypre BoomerAMG-preconditioned PCG / BiCGSTAB with the AMG hierarchy reused across steps.
+// hypre BoomerAMG-preconditioned PCG / BiCGSTAB / GMRES with the AMG hierarchy reused across steps.
 //
 // BoomerAMG's solve takes the fine-level operator from its argument, so a hierarchy built for an
 // earlier matrix of the same size still smooths with the current matrix; only the coarse levels
@@ -204,6 +204,20 @@ class HypreAmgSolver final : public LinearSolver {
       HYPRE_PCGGetNumIterations(krylov, &report.iterations);
       HYPRE_PCGGetFinalRelativeResidualNorm(krylov, &report.relative_residual);
       HYPRE_ParCSRPCGDestroy(krylov);
+    } else if (settings_.method == "gmres") {
+      // Right-preconditioned (hypre applies A M⁻¹), so the residual it tests is the true one, as
+      // BiCGSTAB's; one V-cycle per iteration where BiCGSTAB takes two. Restarted every 30.
+      check(HYPRE_ParCSRGMRESCreate(MPI_COMM_SELF, &krylov), "GMRESCreate");
+      HYPRE_GMRESSetKDim(krylov, 30);
+      HYPRE_GMRESSetTol(krylov, settings_.tolerance);
+      HYPRE_GMRESSetMaxIter(krylov, settings_.max_iterations);
+      HYPRE_GMRESSetPrecond(krylov, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve),
+                            reinterpret_cast<HYPRE_PtrToSolverFcn>(keep_hierarchy), amg_);
+      check(HYPRE_ParCSRGMRESSetup(krylov, matrix->parcsr(), rhs.par(), solution.par()), "GMRESSetup");
+      code = HYPRE_ParCSRGMRESSolve(krylov, matrix->parcsr(), rhs.par(), solution.par());
+      HYPRE_GMRESGetNumIterations(krylov, &report.iterations);
+      HYPRE_GMRESGetFinalRelativeResidualNorm(krylov, &report.relative_residual);
+      HYPRE_ParCSRGMRESDestroy(krylov);
     } else {
       check(HYPRE_ParCSRBiCGSTABCreate(MPI_COMM_SELF, &krylov), "BiCGSTABCreate");
       HYPRE_BiCGSTABSetTol(krylov, settings_.tolerance);

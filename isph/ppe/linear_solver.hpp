@@ -27,7 +27,7 @@ struct LinearSolveReport {
 };
 
 struct LinearSolverSettings {
-  std::string method;          ///< cg | bicgstab
+  std::string method;          ///< cg | bicgstab | gmres
   std::string preconditioner;  ///< amg | jacobi
   double tolerance = 1e-8;
   int max_iterations = 1000;

@@ -64,7 +64,8 @@ TEST_P(EveryBackend, ReachesTheTolerance) {
 
 INSTANTIATE_TEST_SUITE_P(Solvers, EveryBackend,
                          testing::Values(std::make_pair("cg", "jacobi"), std::make_pair("bicgstab", "jacobi"),
-                                         std::make_pair("cg", "amg"), std::make_pair("bicgstab", "amg")));
+                                         std::make_pair("gmres", "jacobi"), std::make_pair("cg", "amg"),
+                                         std::make_pair("bicgstab", "amg"), std::make_pair("gmres", "amg")));
 
 TEST(HypreAmg, ReusesTheHierarchyAndRebuildsWhenAsked) {
   LinearSolverSettings s{"cg", "amg", 1e-8, 200, 1.5};
@@ -116,7 +117,7 @@ CsrMatrix convection_diffusion(int n, double peclet) {
 // The ParCSR arrays filled directly (the default) against hypre's own IJ assembly: the same
 // iterations and the same solution bit for bit, for a fresh hierarchy and a reused one.
 TEST(HypreAmg, DirectParCsrFillSolvesBitIdenticallyToTheIjInterface) {
-  for (const std::string method : {"cg", "bicgstab"}) {
+  for (const std::string method : {"cg", "bicgstab", "gmres"}) {
     const bool symmetric = method == "cg";
     const CsrMatrix A = symmetric ? poisson(30) : convection_diffusion(30, 0.3);
     const CsrMatrix B = symmetric ? poisson(30, 0.02) : convection_diffusion(30, 0.35);
