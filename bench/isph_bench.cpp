@@ -94,6 +94,7 @@ int main(int argc, char **argv) {
 
   isph::StepReport total;
   long iterations = 0, rebuilds = 0, fluid_steps = 0;
+  double simulated = 0.0;
   const auto start = Clock::now();
   for (int k = 0; k < steps; ++k) {
     fluid_steps += static_cast<long>(solver.particles().count(isph::ParticleKind::fluid));
@@ -106,9 +107,14 @@ int main(int argc, char **argv) {
     total.t_ppe_setup += r.t_ppe_setup;
     total.t_ppe_solve += r.t_ppe_solve;
     iterations += r.ppe.iterations;
+    simulated += r.dt;
     rebuilds += r.ppe.preconditioner_rebuilt;
   }
   const double wall = seconds_since(start);
+  // What a peer needs to run the same steps (bench/peers/): the mean Δt, and the simulated time per
+  // wall second.
+  std::cerr << "measured steps: mean dt " << simulated / steps << " s, " << simulated / wall
+            << " simulated s per wall s\n";
   const auto &p = solver.particles();
   auto ms = [&](double t) { return 1e3 * t / steps; };
   std::ostringstream row;

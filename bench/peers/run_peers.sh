@@ -1,0 +1,42 @@
+#!/bin/sh
+# Peers side by side (issue 13 item 5; not in CI): the dam break of cases/dam_break at 10^4 and 10^5
+# fluid particles through isph_bench and through PySPH's SISPH and IISPH (Debian's python3-pysph,
+# OpenMP), on 1 and 2 threads, back to back, each code at the time step isph_bench took (its mean
+# dt over the measured steps, printed on stderr). PySPH compiles its kernels on a first run; the
+# script runs each scheme once untimed first. Run on a quiet machine.
+#
+#   bench/peers/run_peers.sh [BUILD_DIR] [CSV] [SIZES] [STEPS] [WARMUP]
+#       (defaults: build, bench/results/peers.csv, "10000 100000", 40, 10)
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-build}
+csv=${2:-bench/results/peers.csv}
+sizes=${3:-10000 100000}
+steps=${4:-40}
+warmup=${5:-10}
+mkdir -p "$(dirname "$csv")"
+rm -f "$csv"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+for scheme in sisph iisph; do  # compile PySPH's generated code once, outside the timings
+  /usr/bin/python3 "$here/pysph_dam_break.py" --scheme "$scheme" --fluid 2000 --dt 1e-4 --steps 2 --warmup 1 \
+    --openmp --disable-output -d "$work/compile" -q >/dev/null 2>&1
+done
+echo "code,fluid_particles,threads,dt,steps,ms_per_step,fluid_particle_steps_per_s,simulated_s_per_wall_s" >"$csv"
+for fluid in $sizes; do
+  for threads in 1 2; do
+    "$build/bin/isph_bench" --fluid "$fluid" --threads "$threads" --steps "$steps" --warmup "$warmup" \
+      --csv "$work/isph.csv" </dev/null >"$work/isph.out" 2>"$work/isph.err"
+    dt=$(sed -n 's/^measured steps: mean dt \([^ ]*\) s.*/\1/p' "$work/isph.err")
+    tail -1 "$work/isph.csv" | awk -F, -v t="$threads" -v dt="$dt" -v s="$steps" \
+      '{ printf "isph,%s,%s,%s,%s,%s,%s,%.6g\n", $3, t, dt, s, $10, $8, dt * 1000 / $10 }' >>"$csv"
+    for scheme in sisph iisph; do
+      rm -f "$work/row.csv"
+      OMP_NUM_THREADS=$threads /usr/bin/python3 "$here/pysph_dam_break.py" --scheme "$scheme" --fluid "$fluid" \
+        --dt "$dt" --steps "$steps" --warmup "$warmup" --openmp --disable-output -d "$work/run" -q \
+        --bench-csv "$work/row.csv" >/dev/null 2>&1 || echo "pysph $scheme at $fluid failed" >&2
+      [ -f "$work/row.csv" ] && tail -1 "$work/row.csv" >>"$csv"
+    done
+  done
+done
+echo "wrote $csv"
