@@ -50,6 +50,12 @@ ResourceEstimate estimate_resources(const Case &c) {
   const double ppe_entries = e.fluid * disc / (d0 * d0);
   e.particle_bytes = fixed_bytes + particles * bytes_per_particle + e.neighbour_pairs * bytes_per_pair +
                      ppe_entries * bytes_per_ppe_entry;
+  // The skeleton table (isph/porous/skeleton_table.hpp): nodes at h/16 over the skeleton's box grown
+  // by the support, 16 bytes per node and material; twice the porous area bounds the box.
+  if (porous_area > 0 && c.isph.skeleton_sums == SkeletonSums::table) {
+    const double node_spacing = c.smoothing_length() / 16.0;
+    e.particle_bytes += 2.0 * porous_area / (node_spacing * node_spacing) * 16.0 * static_cast<double>(c.materials.size());
+  }
 
   // Zone mesh cells at the target size, then global refinement (×4 each) and the adaptive cycles
   // (each refines a fraction of the cells into 4); Q_k has about k² DoFs per cell.
