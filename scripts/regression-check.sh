@@ -25,7 +25,7 @@ else
 fi
 mkdir -p "$old_tree/tests/regression"
 cp "$root/tests/regression/state_driver.cpp" "$old_tree/tests/regression/"
-if ! grep -q isph_state_driver "$old_tree/CMakeLists.txt"; then
+if ! grep -rq --include=CMakeLists.txt isph_state_driver "$old_tree"; then  # older commits lack the driver
   cat >>"$old_tree/CMakeLists.txt" <<'CMAKE'
 add_executable(isph_state_driver tests/regression/state_driver.cpp)
 target_link_libraries(isph_state_driver PRIVATE isph_solver isph_setup isph_io)

@@ -22,7 +22,7 @@ int dominant_material(const std::array<double, Case::max_materials> &share, std:
 
 PorousSample porous_sample(const PorousMedium &medium, const SkeletonSum &sum, double nu, double g) {
   PorousSample s;
-  s.phi = std::clamp(1.0 - sum.solid / medium.skeleton_shepard, medium.phi_floor, 1.0);
+  s.phi = fluid_fraction(medium, sum.solid);
   if (!(sum.solid > 0.0 && s.phi < 1.0)) return s;
   s.material = dominant_material(sum.share, medium.materials.size());
   const double d_c = sum.grain / sum.solid;
@@ -44,9 +44,9 @@ namespace {
 
 /// The state of fluid particle i from its skeleton sums and −Σ φ_p,j V_s,j (F/r) r_ij·u_i = −∇S·u_i.
 template <int dim>
-void store_porous_state(const StepContext<dim> &context, std::size_t i, const SkeletonSum &sum, double rate,
+void store_porous_state(const StepContext<dim> &context, double g, std::size_t i, const SkeletonSum &sum, double rate,
                         ParticleSet<dim> &p, PorousRates &rates) {
-  const PorousSample s = porous_sample(context.medium, sum, context.nu, context.gravity.norm());
+  const PorousSample s = porous_sample(context.medium, sum, context.nu, g);
   p.volume_fraction[i] = s.phi;
   p.volume[i] = context.volume_variation() ? context.V0 / s.phi : context.V0;
   p.mass[i] = context.rho0 * p.volume[i];
@@ -72,13 +72,14 @@ void evaluate_porous_state(const StepContext<dim> &context, const SkeletonTable<
                            const std::vector<Vec<dim>> &u, ParticleSet<dim> &p, PorousRates &rates) {
   const std::size_t n = p.size();
   if (!start_porous_state(context, n, rates)) return;
+  const double g = context.gravity.norm();
 #pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     SkeletonSum sum;
     Vec<dim> grad_solid;
     table.sample(p.position[i], sum, grad_solid);
-    store_porous_state(context, i, sum, -grad_solid.dot(u[i]), p, rates);
+    store_porous_state(context, g, i, sum, -grad_solid.dot(u[i]), p, rates);
   }
 }
 
@@ -87,6 +88,7 @@ void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<
                            const std::vector<Vec<dim>> &u, ParticleSet<dim> &p, PorousRates &rates) {
   const std::size_t n = p.size();
   if (!start_porous_state(context, n, rates)) return;
+  const double g = context.gravity.norm();
   const PorousMedium &medium = context.medium;
   const auto &kernel = context.kernel;
   const auto &x = p.position;
@@ -99,7 +101,7 @@ void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<
       sum.add(medium, p.material[j], p.volume[j], kernel.W(d));
       rate -= medium.materials[p.material[j]].solid_fraction * p.volume[j] * kernel.F_over_r(d) * r.dot(u[i]);
     });
-    store_porous_state(context, i, sum, rate, p, rates);
+    store_porous_state(context, g, i, sum, rate, p, rates);
   }
 }
 

@@ -8,6 +8,7 @@
 //
 // and the drag coefficients c1, c2 of formulation §3.2 at the local φ_i, with the grain size and
 // the closure of each material weighted by its skeleton share in the kernel (formulation §3.6).
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -40,6 +41,11 @@ struct PorousSample {
   int material = -1;  ///< the material with the largest skeleton share (−1 in clear water)
   Resistance resistance{{0.0, 0.0}, 0.0, 0.0, 0.0, 0.0};  ///< the closures blended by share (c1, c2, a, b)
 };
+
+/// φ of a solid sum: 1 − S/Γ_s clipped to [φ_floor, 1] (formulation §4.2).
+inline double fluid_fraction(const PorousMedium &medium, double solid) {
+  return std::clamp(1.0 - solid / medium.skeleton_shepard, medium.phi_floor, 1.0);
+}
 
 /// φ and the blended closure of one skeleton sum (formulation §4.2, §3.2, §3.6): one definition for
 /// the particles and for the FE run with the particles' porosity field.

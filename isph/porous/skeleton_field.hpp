@@ -44,8 +44,6 @@ class SkeletonField {
   const std::vector<Vec<dim>> &positions() const { return position_; }
   int material(std::size_t j) const { return material_[j]; }
   double volume(std::size_t j) const { return volume_[j]; }
-  const PorousMedium &medium() const { return medium_; }
-  const WendlandQuintic<dim> &kernel() const { return kernel_; }
 
  private:
   WendlandQuintic<dim> kernel_;

@@ -36,11 +36,6 @@ double unit_hash(std::uint64_t k) {
   return static_cast<double>(k >> 11) * 0x1.0p-53;
 }
 
-/// φ of a solid sum as porous_sample clips it (formulation §4.2).
-double phi_of(const PorousMedium &medium, double solid) {
-  return std::clamp(1.0 - solid / medium.skeleton_shepard, medium.phi_floor, 1.0);
-}
-
 }  // namespace
 
 template <int dim>
@@ -240,7 +235,7 @@ typename SkeletonTable<dim>::Accuracy SkeletonTable<dim>::check(const StepContex
     const SkeletonSum direct = field.sum(samples[s], &grad_direct);
     SkeletonSum table;
     sample(samples[s], table, grad_table);
-    phi_error = std::max(phi_error, std::abs(phi_of(medium, table.solid) - phi_of(medium, direct.solid)));
+    phi_error = std::max(phi_error, std::abs(fluid_fraction(medium, table.solid) - fluid_fraction(medium, direct.solid)));
     rate_error = std::max(rate_error, (grad_table - grad_direct).norm() * scale);
   }
   a.samples = samples.size();

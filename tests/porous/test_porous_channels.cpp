@@ -23,10 +23,7 @@ std::string num(double v) {
   return b;
 }
 
-std::string read(const std::string &file) {
-  std::ifstream in(file);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
+using testing_support::read_text;
 
 // A fully periodic box (no walls, benchmarks.md §5.3) of 0.5 m × 0.26 m of gravel, whole rows and
 // columns of the d0/√n lattice; the same file drives the regression check of the step.
@@ -61,7 +58,7 @@ void check_column(double d50, double beta) {
     const double e = std::exp(-lambda * t);
     return u1 * u2 * (1 - e) / (u2 - u1 * e);
   };
-  testing_support::SolverRun run(read(column_file), column_overrides(d50, beta));
+  testing_support::SolverRun run(read_text(column_file), column_overrides(d50, beta));
   const std::vector<double> times = c2 > 0 ? std::vector<double>{0.02, 0.05, 0.1, 1.0} : std::vector<double>{0.02, 0.05, 0.1, 0.5};
   for (double t : times) {
     run.run_to(t);
@@ -95,7 +92,7 @@ TEST(ForchheimerColumn, DarcyOnlyTransient) { check_column(0.005, 0.0); }
 // removed without it (before issue 9), 20 steps left |Δu| = 4e-4 m/s (4 % of u) and |Δp| = 11 Pa.
 // Round-off: (a + r)k − rk ≠ ak in the last bits, so 1e-12 m/s and 1e-9 Pa.
 TEST(DensityRelaxation, IsDroppedInAClosedBodyOfPorousWater) {
-  testing_support::SolverRun plain(read(column_file)), relaxed(read(column_file), {"isph.schemes.density_relaxation=0.01"});
+  testing_support::SolverRun plain(read_text(column_file)), relaxed(read_text(column_file), {"isph.schemes.density_relaxation=0.01"});
   for (int k = 0; k < 20; ++k) {
     plain.solver->advance();
     relaxed.solver->advance();

@@ -16,15 +16,12 @@
 namespace isph {
 namespace {
 
-std::string read(const std::string &file) {
-  std::ifstream in(file);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
+using testing_support::read_text;
 
 const std::string layer_case = std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_porous_layer/case.yaml";
 
 TEST(FluidFraction, IsThePorosityInsideAndOneOutside) {
-  testing_support::SolverRun run(read(layer_case));
+  testing_support::SolverRun run(read_text(layer_case));
   run.solver->advance();
   const ParticleSet<2> &p = run.particles();
   const double h = run.solver->smoothing_length();
@@ -56,7 +53,7 @@ TEST(FluidFraction, IsThePorosityInsideAndOneOutside) {
 // 2h of the face and reports the gravel there, clear water beyond it reports none (−1). Before
 // issue 9 every fluid particle kept the material it started in.
 TEST(FluidFraction, TheMaterialOfAFluidParticleIsTheOneItsKernelSees) {
-  testing_support::SolverRun run(read(layer_case));
+  testing_support::SolverRun run(read_text(layer_case));
   run.solver->advance();
   const ParticleSet<2> &p = run.particles();
   int band = 0;
@@ -69,7 +66,7 @@ TEST(FluidFraction, TheMaterialOfAFluidParticleIsTheOneItsKernelSees) {
 }
 
 TEST(FluidFraction, ConstantVolumeSwitchKeepsV0) {
-  testing_support::SolverRun run(read(layer_case), {"isph.volume_variation=false"});
+  testing_support::SolverRun run(read_text(layer_case), {"isph.volume_variation=false"});
   run.solver->advance();
   const ParticleSet<2> &p = run.particles();
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -112,14 +109,14 @@ void check_still_water(testing_support::SolverRun &run, double H, const std::vec
 }
 
 TEST(PorousLayerHydrostatics, HeadsWithinOnePercentAndContinuousAcrossTheInterface) {
-  testing_support::SolverRun run(read(layer_case));
+  testing_support::SolverRun run(read_text(layer_case));
   check_still_water(run, 0.5, {0.45, 0.30, 0.20, 0.10, 0.02}, 0.2, 10.0);
 }
 
 // Two layers, n = 0.41 over n = 0.8 (cases/hydrostatic_two_layer, H = 0.6 m): the same checks at
 // the porous–porous face y = 0.2 m, where φ goes from 0.41 to 0.8 across the 2h band.
 TEST(PorousTwoLayerHydrostatics, HeadsVolumesAndNoJumpAtThePorousPorousFace) {
-  testing_support::SolverRun run(read(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml"));
+  testing_support::SolverRun run(read_text(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml"));
   run.solver->advance();
   const double h = run.solver->smoothing_length(), V0 = run.c.reference_volume();
   // Particle volumes V_0/φ with φ = n of each layer away from its faces.
@@ -155,7 +152,7 @@ namespace {
 // ripple of φ, 1e-4 relative: 1e-3 on a and b).
 TEST(SkeletonField, IsThePorousStateOfTheParticlesAtTheirPositions) {
   // With direct sums the particles' state is the field's own sum (the table: test_skeleton_table.cpp).
-  testing_support::SolverRun run(read(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml"),
+  testing_support::SolverRun run(read_text(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml"),
                                  {"isph.skeleton_sums=direct"});
   const ParticleSet<2> &p = run.particles();
   const StepContext<2> context(run.c);

@@ -25,10 +25,7 @@
 namespace isph {
 namespace {
 
-std::string read(const std::string &file) {
-  std::ifstream in(file);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
+using testing_support::read_text;
 
 const std::string two_layer = std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml";
 const std::string drain_dam = std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam_drain/case.yaml";
@@ -94,7 +91,7 @@ void expect_within_bounds(const Errors &e, const std::string &label) {
 }
 
 TEST(SkeletonTable, MatchesTheDirectSumsInAZonedDam) {
-  const Case c = load_case_from_text(read(drain_dam), drain_dam, {"isph.particle_spacing=0.04"});
+  const Case c = load_case_from_text(read_text(drain_dam), drain_dam, {"isph.particle_spacing=0.04"});
   const ParticleSet<2> p = make_initial_particles(c, make_particle_layout(c));
   const StepContext<2> context(c);
   const SkeletonField<2> field(context, p);
@@ -106,7 +103,7 @@ TEST(SkeletonTable, MatchesTheDirectSumsInAZonedDam) {
 }
 
 TEST(SkeletonTable, MatchesTheDirectSumsAcrossTwoLayers) {
-  const Case c = load_case_from_text(read(two_layer), two_layer, {});
+  const Case c = load_case_from_text(read_text(two_layer), two_layer, {});
   const ParticleSet<2> p = make_initial_particles(c, make_particle_layout(c));
   const StepContext<2> context(c);
   const SkeletonField<2> field(context, p);
@@ -117,7 +114,7 @@ TEST(SkeletonTable, MatchesTheDirectSumsAcrossTwoLayers) {
 // Periodic in x and y: the table holds one period and wraps; points on either side of the seam and
 // one period apart read the same sums.
 TEST(SkeletonTable, WrapsPeriodicDirections) {
-  const Case c = load_case_from_text(read(periodic_column), periodic_column, {});
+  const Case c = load_case_from_text(read_text(periodic_column), periodic_column, {});
   const ParticleSet<2> p = make_initial_particles(c, make_particle_layout(c));
   const StepContext<2> context(c);
   ASSERT_TRUE(context.grid.periodic(0) && context.grid.periodic(1));
@@ -143,7 +140,7 @@ TEST(SkeletonTable, WrapsPeriodicDirections) {
 // The observed order of the φ error in Δ = h/4, h/8, h/16 (no refinement); single-precision storage
 // puts a floor at about 1e-7, below which finer tables stop converging.
 TEST(SkeletonTable, ConvergesAtNearlyThirdOrder) {
-  const Case c = load_case_from_text(read(drain_dam), drain_dam, {"isph.particle_spacing=0.04"});
+  const Case c = load_case_from_text(read_text(drain_dam), drain_dam, {"isph.particle_spacing=0.04"});
   const ParticleSet<2> p = make_initial_particles(c, make_particle_layout(c));
   const StepContext<2> context(c);
   const SkeletonField<2> field(context, p);
@@ -172,8 +169,8 @@ TEST(SkeletonTable, ConvergesAtNearlyThirdOrder) {
 // A run through the table against the same run with direct sums: 100 steps of the two-layer column
 // at rest, same pressures to 1e-4 of ρ g H and same positions to 1e-6 d0 (measured after 200 steps: 3e-10, 9e-9).
 TEST(SkeletonTable, ARunReadsTheTableAsItWouldTheSums) {
-  testing_support::SolverRun table(read(two_layer), {"isph.skeleton_sums=table"});
-  testing_support::SolverRun direct(read(two_layer), {"isph.skeleton_sums=direct"});
+  testing_support::SolverRun table(read_text(two_layer), {"isph.skeleton_sums=table"});
+  testing_support::SolverRun direct(read_text(two_layer), {"isph.skeleton_sums=direct"});
   EXPECT_GT(table.solver->skeleton_table_accuracy().nodes, 0u);
   EXPECT_EQ(direct.solver->skeleton_table_accuracy().nodes, 0u);
   for (int k = 0; k < 100; ++k) {

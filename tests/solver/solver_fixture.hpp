@@ -1,5 +1,7 @@
 #pragma once
 // Builds a solver from case text, as `isph run` does, for the verification tests.
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -10,6 +12,12 @@
 #include "isph/setup/case_schema.hpp"
 
 namespace isph::testing_support {
+
+/// The whole text of a file (a case file to edit or to load with overrides).
+inline std::string read_text(const std::string &file) {
+  std::ifstream in(file);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
 
 struct SolverRun {
   Case c;
