@@ -92,23 +92,16 @@ int main(int argc, char **argv) {
   std::cerr << "\n";
   for (int k = 0; k < warmup; ++k) solver.advance();
 
-  isph::StepReport total;
-  long iterations = 0, rebuilds = 0, fluid_steps = 0;
+  isph::StageSeconds total;
+  long iterations = 0, fluid_steps = 0;
   double simulated = 0.0;
   const auto start = Clock::now();
   for (int k = 0; k < steps; ++k) {
     fluid_steps += static_cast<long>(solver.particles().count(isph::ParticleKind::fluid));
     const isph::StepReport r = solver.advance();
-    total.t_neighbours += r.t_neighbours;
-    total.t_porous += r.t_porous;
-    total.t_pairs += r.t_pairs;
-    total.t_assembly += r.t_assembly;
-    total.t_ppe_transfer += r.t_ppe_transfer;
-    total.t_ppe_setup += r.t_ppe_setup;
-    total.t_ppe_solve += r.t_ppe_solve;
+    total.add(r);
     iterations += r.ppe.iterations;
     simulated += r.dt;
-    rebuilds += r.ppe.preconditioner_rebuilt;
   }
   const double wall = seconds_since(start);
   // What a peer needs to run the same steps (bench/peers/): the mean Δt, and the simulated time per
@@ -124,10 +117,10 @@ int main(int argc, char **argv) {
     if (ch == ',' || ch == '"') ch = ';';
   row << c.name << "," << quoted_label << "," << fluid_steps / steps << "," << p.size() << "," << threads << ","
       << steps << "," << setup_seconds << "," << static_cast<double>(fluid_steps) / wall << ","
-      << static_cast<double>(p.size()) * steps / wall << "," << ms(wall) << "," << ms(total.t_neighbours) << ","
-      << ms(total.t_porous) << "," << ms(total.t_pairs - total.t_porous) << "," << ms(total.t_assembly) << ","
-      << ms(total.t_ppe_transfer) << "," << ms(total.t_ppe_setup) << "," << ms(total.t_ppe_solve) << ","
-      << double(iterations) / steps << "," << rebuilds;
+      << static_cast<double>(p.size()) * steps / wall << "," << ms(wall) << "," << ms(total.neighbours) << ","
+      << ms(total.porous_state) << "," << ms(total.pair_loops) << "," << ms(total.ppe_assembly) << ","
+      << ms(total.ppe_transfer) << "," << ms(total.amg_setup) << "," << ms(total.krylov) << ","
+      << double(iterations) / steps << "," << total.amg_rebuilds;
   const std::string header =
       "case,label,fluid_particles,particles,threads,steps,setup_s,fluid_particle_steps_per_s,particle_steps_per_s,"
       "ms_per_step,ms_neighbours,ms_porous_state,ms_pair_loops,ms_ppe_assembly,ms_ppe_transfer,ms_amg_setup,"

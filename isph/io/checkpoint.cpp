@@ -15,8 +15,8 @@ namespace isph {
 
 namespace {
 /// 2: the whole particle field table; 3: open-boundary counts; 4: the case identity, checked on read;
-/// 5: a CRC-32 per dataset.
-const char *const format = "isph-checkpoint-5";
+/// 5: a CRC-32 per dataset; 6: the global ids of the AMG set-up matrix's rows, the stage split.
+const char *const format = "isph-checkpoint-6";
 [[noreturn]] void fail(const std::filesystem::path &file, const std::string &dataset, const std::string &what) {
   throw std::runtime_error(file.string() + ": " + dataset + ": " + what + " (the checkpoint is damaged; restart from an earlier one or rerun)");
 }
@@ -35,6 +35,10 @@ void require_finite(const std::filesystem::path &file, const std::string &datase
 void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
   if (!std::isfinite(c.time) || c.time < 0.0) fail(file, "time", "expected a finite time >= 0");
   if (c.step < 0) fail(file, "step", "expected a step count >= 0");
+  StageSeconds::visit(c.stages, [&](const char *name, double t) {
+    if (!std::isfinite(t) || t < 0.0) fail(file, std::string("stage_seconds_") + name, "expected a finite time >= 0");
+  });
+  if (c.stages.amg_rebuilds < 0) fail(file, "amg_rebuilds", "expected a count >= 0");
   for (const auto &[name, v] : {std::pair<const char *, double>{"next_output", c.next_output},
                                 {"next_probe", c.next_probe},
                                 {"next_checkpoint", c.next_checkpoint}}) {
@@ -79,6 +83,13 @@ void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
     if (col < 0 || col >= m.rows) fail(file, "solver_columns", "column " + std::to_string(col) + " outside the matrix");
   if (m.values.size() != m.columns.size()) fail(file, "solver_values", "not one value per column index");
   require_finite(file, "solver_values", m.values);
+  const auto &row_ids = c.linear_solver.setup_row_ids;
+  if (!row_ids.empty() && row_ids.size() != static_cast<std::size_t>(m.rows))
+    fail(file, "solver_row_ids", std::to_string(row_ids.size()) + " ids for " + std::to_string(m.rows) + " rows");
+  std::vector<std::uint64_t> sorted_ids = row_ids;
+  std::sort(sorted_ids.begin(), sorted_ids.end());
+  if (const auto twin = std::adjacent_find(sorted_ids.begin(), sorted_ids.end()); twin != sorted_ids.end())
+    fail(file, "solver_row_ids", "two rows have id " + std::to_string(*twin));
 }
 
 }  // namespace
@@ -108,6 +119,8 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
     f.set_attribute("fluid_left", c.fluid_left);
     f.set_attribute("next_id", static_cast<std::int64_t>(c.next_id));
     f.set_attribute("steady_time", c.steady_time);
+    StageSeconds::visit(c.stages, [&](const char *name, double t) { f.set_attribute(std::string("stage_seconds_") + name, t); });
+    f.set_attribute("amg_rebuilds", static_cast<std::int64_t>(c.stages.amg_rebuilds));
 
     write_particle_fields(f, c.particles, false, 2);
 
@@ -118,6 +131,7 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
     f.write("solver_row_offsets", std::vector<std::int32_t>(m.row_offsets.begin(), m.row_offsets.end()));
     f.write("solver_columns", std::vector<std::int32_t>(m.columns.begin(), m.columns.end()));
     f.write("solver_values", m.values);
+    f.write("solver_row_ids", c.linear_solver.setup_row_ids);
 
     std::string names;
     std::vector<double> times;
@@ -163,6 +177,8 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   c.fluid_left = f.attribute_int("fluid_left");
   c.next_id = static_cast<std::uint64_t>(f.attribute_int("next_id"));
   c.steady_time = f.attribute_double("steady_time");
+  StageSeconds::visit(c.stages, [&](const char *name, double &t) { t = f.attribute_double(std::string("stage_seconds_") + name); });
+  c.stages.amg_rebuilds = f.attribute_int("amg_rebuilds");
 
   read_particle_fields(f, c.particles, true);
   std::size_t cols = 0;
@@ -178,6 +194,7 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   f.read("solver_columns", ints, cols);
   m.columns.assign(ints.begin(), ints.end());
   f.read("solver_values", m.values, cols);
+  f.read("solver_row_ids", c.linear_solver.setup_row_ids, cols);
 
   std::istringstream names(f.attribute_string("snapshot_files"));
   std::vector<double> times;

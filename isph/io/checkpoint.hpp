@@ -8,6 +8,7 @@
 
 #include "isph/io/particle_snapshot.hpp"
 #include "isph/ppe/linear_solver.hpp"
+#include "isph/step/step_report.hpp"
 
 namespace isph {
 
@@ -29,6 +30,7 @@ struct RunCheckpoint {
   double max_divergence_error = 0.0, wall_seconds = 0.0, fluid_particle_steps = 0.0, particle_steps = 0.0;
   double initial_fluid_volume = 0.0;
   double steady_time = -1.0;  ///< when the steady-state detector fired (−1: not yet)
+  StageSeconds stages;        ///< the stage split since the start
 };
 
 void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c);

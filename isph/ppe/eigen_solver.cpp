@@ -20,7 +20,8 @@ class EigenJacobiSolver final : public LinearSolver {
  public:
   explicit EigenJacobiSolver(const LinearSolverSettings &s) : settings_(s) {}
 
-  LinearSolveReport solve(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x) override {
+  LinearSolveReport solve(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x,
+                          const std::vector<std::uint64_t> *) override {
     LinearSolveReport report;
     const auto t0 = std::chrono::steady_clock::now();
     const Eigen::Map<const RowMatrix> matrix(A.rows, A.rows, A.nonzeros(), A.row_offsets.data(), A.columns.data(),

@@ -4,8 +4,15 @@
 // earlier matrix of the same size still smooths with the current matrix; only the coarse levels
 // are old. The Krylov method is given a no-op preconditioner set-up so that it never rebuilds the
 // hierarchy by itself; this class decides when to (see linear_solver.hpp).
+//
+// The hierarchy's rows are named by the global ids the caller gives. A later matrix whose rows are
+// all among them — reordered by a particle re-sort, or fewer after particles left — is handed to
+// hypre in the hierarchy's row order, the rows that have gone kept as decoupled identity rows
+// (right-hand side 0, so their solution is 0), and the solution is read back in the caller's order.
+// A row the hierarchy has never seen forces a rebuild.
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
@@ -46,6 +53,64 @@ void ensure_mpi() {
 
 HYPRE_Int keep_hierarchy(HYPRE_Solver, HYPRE_Matrix, HYPRE_Vector, HYPRE_Vector) { return 0; }
 
+/// Where each current row sits in the hierarchy's row order (identity: the same order).
+struct RowMap {
+  bool identity = true;
+  std::vector<int> to_setup;    ///< current row → hierarchy row
+  std::vector<int> from_setup;  ///< hierarchy row → current row, −1 for a row that has gone
+
+  int rows(const CsrMatrix &A) const { return identity ? A.rows : static_cast<int>(from_setup.size()); }
+  int source(int s) const { return identity ? s : from_setup[s]; }
+  int column(int c) const { return identity ? c : to_setup[c]; }
+
+  std::vector<double> gather(const std::vector<double> &v) const {
+    std::vector<double> out(from_setup.size(), 0.0);
+    for (std::size_t s = 0; s < from_setup.size(); ++s)
+      if (from_setup[s] >= 0) out[s] = v[from_setup[s]];
+    return out;
+  }
+};
+
+/// The row offsets of A in the hierarchy's order, a row that has gone being one entry long.
+std::vector<int> offsets_in_order(const CsrMatrix &A, const RowMap &map) {
+  const int rows = map.rows(A);
+  std::vector<int> offsets(rows + 1, 0);
+  for (int s = 0; s < rows; ++s) {
+    const int r = map.source(s);
+    offsets[s + 1] = offsets[s] + (r < 0 ? 1 : A.row_offsets[r + 1] - A.row_offsets[r]);
+  }
+  return offsets;
+}
+
+/// The entries of A in the hierarchy's order, each row's diagonal first (the IJ interface's order,
+/// which the smoothers rely on), the others in the order given, renumbered; a row that has gone
+/// is an identity row scaled by `diagonal` (right-hand side 0: decoupled, its solution 0).
+void fill_in_order(const CsrMatrix &A, const RowMap &map, const std::vector<double> &diagonal,
+                   const std::vector<int> &offsets, HYPRE_Int *columns, HYPRE_Complex *values) {
+  const int rows = static_cast<int>(offsets.size()) - 1;
+#pragma omp parallel for schedule(static) if (rows >= 20000)
+  for (int s = 0; s < rows; ++s) {
+    const int r = map.source(s);
+    int k = offsets[s];
+    if (r < 0) {
+      columns[k] = s;
+      values[k] = diagonal[s];
+      continue;
+    }
+    const int begin = A.row_offsets[r], end = A.row_offsets[r + 1];
+    for (int e = begin; e < end; ++e)
+      if (A.columns[e] == r) {
+        columns[k] = s;
+        values[k++] = A.values[e];
+      }
+    for (int e = begin; e < end; ++e)
+      if (A.columns[e] != r) {
+        columns[k] = map.column(A.columns[e]);
+        values[k++] = A.values[e];
+      }
+  }
+}
+
 /// The PPE matrix as hypre's ParCSR object, whichever way it was handed over.
 class HypreMatrix {
  public:
@@ -53,35 +118,20 @@ class HypreMatrix {
   virtual HYPRE_ParCSRMatrix parcsr() const = 0;
 };
 
-/// One process owns every row: the matrix is ParCSR's diagonal block, copied row by row into the
-/// arrays hypre allocates, each row's diagonal entry first (the IJ interface's order, which the
-/// smoothers rely on), the others in the order given. No off-process block.
+/// One process owns every row: the matrix is ParCSR's diagonal block, filled in the hierarchy's
+/// order straight into the arrays hypre allocates. No off-process block.
 class DirectParCsrMatrix final : public HypreMatrix {
  public:
-  explicit DirectParCsrMatrix(const CsrMatrix &A) {
-    HYPRE_BigInt starts[2] = {0, A.rows};
-    matrix_ = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, A.rows, A.rows, starts, starts, 0, A.nonzeros(), 0);
+  DirectParCsrMatrix(const CsrMatrix &A, const RowMap &map, const std::vector<double> &diagonal) {
+    const std::vector<int> offsets = offsets_in_order(A, map);
+    const int rows = map.rows(A);
+    HYPRE_BigInt starts[2] = {0, rows};
+    matrix_ = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, rows, rows, starts, starts, 0, offsets.back(), 0);
     if (!matrix_) throw std::runtime_error("hypre: ParCSRMatrixCreate failed");
     check(hypre_ParCSRMatrixInitialize(matrix_), "ParCSRMatrixInitialize");
     hypre_CSRMatrix *diag = hypre_ParCSRMatrixDiag(matrix_);
-    HYPRE_Int *row_offsets = hypre_CSRMatrixI(diag), *columns = hypre_CSRMatrixJ(diag);
-    HYPRE_Complex *values = hypre_CSRMatrixData(diag);
-    std::copy(A.row_offsets.begin(), A.row_offsets.end(), row_offsets);
-#pragma omp parallel for schedule(static) if (A.rows >= 20000)
-    for (int r = 0; r < A.rows; ++r) {
-      const int begin = A.row_offsets[r], end = A.row_offsets[r + 1];
-      int k = begin;
-      for (int e = begin; e < end; ++e)
-        if (A.columns[e] == r) {
-          columns[k] = r;
-          values[k++] = A.values[e];
-        }
-      for (int e = begin; e < end; ++e)
-        if (A.columns[e] != r) {
-          columns[k] = A.columns[e];
-          values[k++] = A.values[e];
-        }
-    }
+    std::copy(offsets.begin(), offsets.end(), hypre_CSRMatrixI(diag));
+    fill_in_order(A, map, diagonal, offsets, hypre_CSRMatrixJ(diag), hypre_CSRMatrixData(diag));
     hypre_ParCSRMatrixSetNumNonzeros(matrix_);
     check(hypre_MatvecCommPkgCreate(matrix_), "MatvecCommPkgCreate");
   }
@@ -94,8 +144,11 @@ class DirectParCsrMatrix final : public HypreMatrix {
   hypre_ParCSRMatrix *matrix_ = nullptr;
 };
 
+/// Through hypre's IJ interface (the reference the direct fill is tested bit-identical against).
 class IjMatrix final : public HypreMatrix {
  public:
+  IjMatrix(const CsrMatrix &A, const RowMap &map, const std::vector<double> &diagonal)
+      : IjMatrix(map.identity ? A : in_order(A, map, diagonal)) {}
   explicit IjMatrix(const CsrMatrix &A) {
     const HYPRE_BigInt last = A.rows - 1;
     check(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, last, 0, last, &ij_), "IJMatrixCreate");
@@ -120,6 +173,16 @@ class IjMatrix final : public HypreMatrix {
   HYPRE_ParCSRMatrix parcsr() const override { return parcsr_; }
 
  private:
+  static CsrMatrix in_order(const CsrMatrix &A, const RowMap &map, const std::vector<double> &diagonal) {
+    CsrMatrix P;
+    P.rows = map.rows(A);
+    P.row_offsets = offsets_in_order(A, map);
+    P.columns.resize(P.row_offsets.back());
+    P.values.resize(P.row_offsets.back());
+    fill_in_order(A, map, diagonal, P.row_offsets, P.columns.data(), P.values.data());
+    return P;
+  }
+
   HYPRE_IJMatrix ij_ = nullptr;
   HYPRE_ParCSRMatrix parcsr_ = nullptr;
 };
@@ -157,7 +220,9 @@ class HypreAmgSolver final : public LinearSolver {
 
   void invalidate() override { rebuild_ = true; }
 
-  LinearSolverState state() const override { return {setup_matrix_, iterations_after_rebuild_, rebuild_}; }
+  LinearSolverState state() const override {
+    return {setup_matrix_, setup_ids_, iterations_after_rebuild_, rebuild_};
+  }
 
   void restore(const LinearSolverState &s) override {
     destroy_amg();
@@ -166,7 +231,7 @@ class HypreAmgSolver final : public LinearSolver {
       std::unique_ptr<HypreMatrix> matrix = hand_over(s.setup_matrix);
       const std::vector<double> zero(s.setup_matrix.rows, 0.0);
       const HypreVector b(zero), x(zero);
-      build_amg(s.setup_matrix, *matrix, b, x);
+      build_amg(s.setup_matrix, s.setup_row_ids.empty() ? nullptr : &s.setup_row_ids, *matrix, b, x);
       // BoomerAMG keeps the set-up matrix as its fine level until the next solve replaces it.
       fine_matrix_ = std::move(matrix);
       rebuild_ = s.rebuild_pending;
@@ -174,16 +239,19 @@ class HypreAmgSolver final : public LinearSolver {
     iterations_after_rebuild_ = s.iterations_after_rebuild;
   }
 
-  LinearSolveReport solve(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x) override {
+  LinearSolveReport solve(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x,
+                          const std::vector<std::uint64_t> *row_ids) override {
     LinearSolveReport report;
     const auto t0 = std::chrono::steady_clock::now();
-    std::unique_ptr<HypreMatrix> matrix = hand_over(A);
-    HypreVector rhs(b), solution(x);
+    if (!rebuild_ && !match_rows(A, row_ids)) rebuild_ = true;
+    if (rebuild_) map_ = RowMap{};
+    std::unique_ptr<HypreMatrix> matrix = hand_over(A, map_);
+    const HypreVector rhs = map_.identity ? HypreVector(b) : HypreVector(map_.gather(b));
+    HypreVector solution = map_.identity ? HypreVector(x) : HypreVector(map_.gather(x));
     const auto ta = std::chrono::steady_clock::now();
-    if (A.rows != rows_) rebuild_ = true;
     if (rebuild_) {
       destroy_amg();
-      build_amg(A, *matrix, rhs, solution);
+      build_amg(A, row_ids, *matrix, rhs, solution);
       report.preconditioner_rebuilt = true;
     }
     const auto t1 = std::chrono::steady_clock::now();
@@ -232,7 +300,13 @@ class HypreAmgSolver final : public LinearSolver {
     }
     HYPRE_ClearAllErrors();
     (void)code;  // convergence is judged from the residual below
-    solution.get(x);
+    if (map_.identity) {
+      solution.get(x);
+    } else {
+      std::vector<double> in_setup_order(map_.from_setup.size());
+      solution.get(in_setup_order);
+      for (std::size_t r = 0; r < x.size(); ++r) x[r] = in_setup_order[map_.to_setup[r]];
+    }
     const auto t2 = std::chrono::steady_clock::now();
 
     // Judge convergence ourselves: hypre reports a relative norm of 0 for a zero right-hand side.
@@ -247,12 +321,34 @@ class HypreAmgSolver final : public LinearSolver {
   }
 
  private:
-  std::unique_ptr<HypreMatrix> hand_over(const CsrMatrix &A) const {
-    if (settings_.transfer == "ij") return std::make_unique<IjMatrix>(A);
-    return std::make_unique<DirectParCsrMatrix>(A);
+  std::unique_ptr<HypreMatrix> hand_over(const CsrMatrix &A, const RowMap &map = RowMap{}) const {
+    if (settings_.transfer == "ij") return std::make_unique<IjMatrix>(A, map, setup_diagonal_);
+    return std::make_unique<DirectParCsrMatrix>(A, map, setup_diagonal_);
   }
 
-  void build_amg(const CsrMatrix &A, const HypreMatrix &matrix, const HypreVector &rhs, const HypreVector &solution) {
+  /// Finds where A's rows sit in the hierarchy (map_); false if some row is new to it.
+  bool match_rows(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids) {
+    map_ = RowMap{};
+    if (!row_ids || setup_ids_.empty()) return A.rows == rows_;
+    if (row_ids->size() != static_cast<std::size_t>(A.rows))
+      throw std::logic_error("hypre solver: one global id per row expected");
+    if (A.rows > rows_) return false;
+    if (A.rows == rows_ && *row_ids == setup_ids_) return true;
+    map_.identity = false;
+    map_.to_setup.resize(A.rows);
+    map_.from_setup.assign(rows_, -1);
+    for (int r = 0; r < A.rows; ++r) {
+      const std::uint64_t id = (*row_ids)[r];
+      const auto it = std::lower_bound(setup_order_.begin(), setup_order_.end(), std::make_pair(id, 0));
+      if (it == setup_order_.end() || it->first != id) return false;
+      map_.to_setup[r] = it->second;
+      map_.from_setup[it->second] = r;
+    }
+    return true;
+  }
+
+  void build_amg(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids, const HypreMatrix &matrix,
+                 const HypreVector &rhs, const HypreVector &solution) {
     check(HYPRE_BoomerAMGCreate(&amg_), "BoomerAMGCreate");
     HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
     HYPRE_BoomerAMGSetMaxIter(amg_, 1);  // one V-cycle per preconditioner application
@@ -266,6 +362,18 @@ class HypreAmgSolver final : public LinearSolver {
     check(HYPRE_BoomerAMGSetup(amg_, matrix.parcsr(), rhs.par(), solution.par()), "BoomerAMGSetup");
     rows_ = A.rows;
     setup_matrix_ = A;
+    setup_diagonal_.assign(A.rows, 1.0);
+    for (int r = 0; r < A.rows; ++r)
+      for (int e = A.row_offsets[r]; e < A.row_offsets[r + 1]; ++e)
+        if (A.columns[e] == r) setup_diagonal_[r] = A.values[e];
+    setup_ids_.clear();
+    setup_order_.clear();
+    if (row_ids && row_ids->size() == static_cast<std::size_t>(A.rows)) {
+      setup_ids_ = *row_ids;
+      setup_order_.reserve(A.rows);
+      for (int r = 0; r < A.rows; ++r) setup_order_.emplace_back(setup_ids_[r], r);
+      std::sort(setup_order_.begin(), setup_order_.end());
+    }
   }
 
   void destroy_amg() {
@@ -278,6 +386,10 @@ class HypreAmgSolver final : public LinearSolver {
   HYPRE_Solver amg_ = nullptr;
   std::unique_ptr<HypreMatrix> fine_matrix_;
   CsrMatrix setup_matrix_;
+  std::vector<double> setup_diagonal_;                    ///< of the set-up matrix, for rows that have gone
+  std::vector<std::uint64_t> setup_ids_;                  ///< the global id of each hierarchy row
+  std::vector<std::pair<std::uint64_t, int>> setup_order_;  ///< (id, hierarchy row), by id
+  RowMap map_;                                            ///< of the current solve
   int rows_ = -1;
   bool rebuild_ = true;
   int iterations_after_rebuild_ = 1;

@@ -2,12 +2,15 @@
 // The PPE's linear solver behind one interface, selected by name from the case
 // (`isph.ppe.solver`, `isph.ppe.preconditioner`):
 //   jacobi  — Eigen's CG or BiCGSTAB with a diagonal preconditioner (small systems, tests);
-//   amg     — hypre BoomerAMG-preconditioned PCG or BiCGSTAB. The AMG hierarchy is kept across
-//             steps and rebuilt only when the matrix size changes, when asked (after a particle
-//             re-sort or a checkpoint) or when the iteration count rises above
-//             `amg_rebuild_factor` times the count right after the last rebuild: the set-up is most
-//             of the cost of a fresh AMG solve.
+//   amg     — hypre BoomerAMG-preconditioned PCG, BiCGSTAB or GMRES. The AMG hierarchy is kept
+//             across steps and rebuilt only when a row appears that it has never seen, when asked
+//             (after a scheduled particle re-sort or a checkpoint) or when the iteration count
+//             rises above `amg_rebuild_factor` times the count right after the last rebuild: the
+//             set-up is most of the cost of a fresh AMG solve. Given the rows' global ids, it
+//             follows rows that were renumbered or removed (particles through the outlet): the
+//             solve runs in the hierarchy's row order (docs/performance.md).
 // A solve that does not reach the tolerance is reported, never silently accepted.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +45,7 @@ struct LinearSolverSettings {
 /// from), saved in checkpoints so a restarted run preconditions exactly as the uninterrupted one.
 struct LinearSolverState {
   CsrMatrix setup_matrix;  ///< empty: nothing to restore
+  std::vector<std::uint64_t> setup_row_ids;  ///< the global id of each of its rows (empty: none given)
   int iterations_after_rebuild = 1;
   bool rebuild_pending = true;
 };
@@ -51,8 +55,10 @@ class LinearSolver {
   virtual ~LinearSolver() = default;
   virtual LinearSolverState state() const { return {}; }
   virtual void restore(const LinearSolverState &) {}
-  /// Solves A x = b; x holds the initial guess on entry.
-  virtual LinearSolveReport solve(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x) = 0;
+  /// Solves A x = b; x holds the initial guess on entry. `row_ids`, if given, names each row by a
+  /// global id (a particle's), so that a preconditioner can follow rows that were reordered.
+  virtual LinearSolveReport solve(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x,
+                                  const std::vector<std::uint64_t> *row_ids = nullptr) = 0;
   /// The next solve rebuilds the preconditioner (the row order or structure changed).
   virtual void invalidate() {}
 };

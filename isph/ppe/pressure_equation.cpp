@@ -30,10 +30,12 @@ template <int dim>
 void PressureEquation<dim>::number_rows(const ParticleSet<dim> &p) {
   row_of_.assign(p.size(), -1);
   particle_of_row_.clear();
+  row_ids_.clear();
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == ParticleKind::fluid) {
       row_of_[i] = static_cast<int>(particle_of_row_.size());
       particle_of_row_.push_back(static_cast<std::uint32_t>(i));
+      row_ids_.push_back(p.id[i]);
     }
 }
 

@@ -41,6 +41,8 @@ class PressureEquation {
 
   const CsrMatrix &matrix() const { return matrix_; }
   const std::vector<double> &rhs() const { return rhs_; }
+  /// The global id of each row's particle (the linear solver follows rows across re-sorts by it).
+  const std::vector<std::uint64_t> &row_ids() const { return row_ids_; }
   std::vector<double> &solution() { return solution_; }
   /// Writes the solution to the fluid particles' pressures.
   void scatter_solution(std::vector<double> &pressure) const;
@@ -89,6 +91,7 @@ class PressureEquation {
   double identity_scale_;  ///< diagonal of identity rows: V_0² Σ_lattice c_ij/V_j, like an interior row's
   std::vector<int> row_of_;
   std::vector<std::uint32_t> particle_of_row_;
+  std::vector<std::uint64_t> row_ids_;
   CsrMatrix matrix_;
   std::vector<double> rhs_, solution_;
   std::vector<std::uint8_t> anchored_;  ///< the row sees a known pressure (directly or via a wall)

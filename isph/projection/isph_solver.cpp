@@ -79,7 +79,8 @@ StepReport IsphSolver<dim>::advance() {
   // Δt from u^k (formulation §15; §11 computes it at the end of the previous step: the same number).
   s.dt = report.dt = stable_time_step(context_, particles_);
   require_time_step_above_floor(context_, particles_, s.dt, step_, time_);
-  update_neighbours(step_ % context_.settings.reorder_interval == 0, report);  // 1. neighbours at r^k
+  update_neighbours(step_ % context_.settings.reorder_interval == 0 ? Resort::scheduled : Resort::no,
+                    report);  // 1. neighbours at r^k
   {
     Stopwatch pairs(report.t_pairs);
     // 2.–3. State k: porous state, walls (with the ghost velocities of the viscous term), kernel
@@ -89,7 +90,7 @@ StepReport IsphSolver<dim>::advance() {
     schemes_.for_all([&](Scheme<dim> &scheme) { scheme.at_state_k(v); });
     predict(context_, neighbours_.all(), s.porous, s.walls, s.dt, particles_, s.prediction);  // 4. predictor
   }
-  update_neighbours(false, report);  // 5. state *: neighbours at r*, ...
+  update_neighbours(Resort::no, report);  // 5. state *: neighbours at r*, ...
   {
     Stopwatch pairs(report.t_pairs);
     // ... the porous state with the velocity of the particles' motion, u^k, not u* [derived]:
@@ -132,14 +133,16 @@ void IsphSolver<dim>::exchange_through_open_boundaries(StepReport &report) {
     Stopwatch watch(report.t_neighbours);
     exchanged_ = open_boundaries_.exchange(context_, particles_, open_counts_, next_id_);
   }
-  if (exchanged_) update_neighbours(true, report);  // re-sort, rebuild, new PPE rows
+  if (exchanged_) update_neighbours(Resort::after_exchange, report);  // re-sort, rebuild, new PPE rows
 }
 
 template <int dim>
-void IsphSolver<dim>::update_neighbours(bool resort_due, StepReport &report) {
+void IsphSolver<dim>::update_neighbours(Resort resort, StepReport &report) {
   Stopwatch watch(report.t_neighbours);
-  const typename NeighbourSearch<dim>::Update update = neighbours_.update(context_, particles_, resort_due);
-  if (update.resorted) linear_solver_->invalidate();  // the row order changed
+  const typename NeighbourSearch<dim>::Update update = neighbours_.update(context_, particles_, resort != Resort::no);
+  // A scheduled re-sort also refreshes the AMG hierarchy (kept longer, it goes stale in a fast
+  // flow: docs/performance.md). After an exchange the solver follows the renumbered rows by id.
+  if (update.resorted && resort == Resort::scheduled) linear_solver_->invalidate();
   report.neighbours_rebuilt |= update.rebuilt;
 }
 
@@ -170,7 +173,8 @@ void IsphSolver<dim>::solve_pressure(StepReport &report) {
     Stopwatch watch(report.t_assembly);
     pressure_equation_.assemble(view());
   }
-  report.ppe = linear_solver_->solve(pressure_equation_.matrix(), pressure_equation_.rhs(), pressure_equation_.solution());
+  report.ppe = linear_solver_->solve(pressure_equation_.matrix(), pressure_equation_.rhs(), pressure_equation_.solution(),
+                                     &pressure_equation_.row_ids());
   report.t_ppe_transfer = report.ppe.transfer_seconds;
   report.t_ppe_setup = report.ppe.setup_seconds;
   report.t_ppe_solve = report.ppe.solve_seconds;

@@ -66,7 +66,9 @@ class IsphSolver {
 
  private:
   StepView<dim> view() const { return {context_, neighbours_, particles_, state_}; }
-  void update_neighbours(bool resort_due, StepReport &report);
+  /// Why the particles are re-sorted by cell key, if they are.
+  enum class Resort { no, scheduled, after_exchange };
+  void update_neighbours(Resort resort, StepReport &report);
   void evaluate_porous(const std::vector<Vec<dim>> &u_kinematic);
   void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts,
                       StepReport &report);

@@ -1,5 +1,6 @@
 #include "isph/run/run_outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -157,6 +158,11 @@ void RunOutputs::write_summary(const IsphSolver<2> &solver, const std::string &s
   j["ppe_iterations_mean"] =
       state_.statistics_steps ? double(state_.ppe_iterations_total) / double(state_.statistics_steps) : 0.0;
   j["ppe_iterations_max"] = state_.ppe_iterations_max;
+  // Where the stepping's wall time went: the step's stages, and the rest (probes, snapshots,
+  // checkpoints, the time step and the state check).
+  StageSeconds::visit(state_.stages, [&](const char *name, double t) { j["stage_seconds"][name] = t; });
+  j["stage_seconds"]["outputs_and_other"] = std::max(0.0, wall - state_.stages.total());
+  j["amg_rebuilds"] = state_.stages.amg_rebuilds;
   j["max_divergence_error"] = state_.max_divergence_error;
   j["fluid_volume_start"] = state_.initial_fluid_volume;
   j["fluid_volume_end"] = fluid_volume(p);

@@ -261,6 +261,7 @@ class Run {
     state_.max_divergence_error = std::max(state_.max_divergence_error, report.max_divergence_error);
     state_.fluid_particle_steps += static_cast<double>(solver.particles().count(ParticleKind::fluid));
     state_.particle_steps += static_cast<double>(solver.particles().size());
+    state_.stages.add(report);
   }
 
   const Case &case_;

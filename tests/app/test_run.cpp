@@ -53,6 +53,17 @@ TEST(IsphRun, WritesSnapshotsProbesCheckpointAndSummary) {
   EXPECT_GT(s["ppe_iterations_max"].get<int>(), 0);
   EXPECT_DOUBLE_EQ(s["fluid_volume_start"].get<double>(), s["fluid_volume_end"].get<double>());
   EXPECT_EQ(s["probes"]["points"]["right_wall"][0].get<double>(), 0.584);
+  // The stage split covers the stepping's wall time: every stage and the rest are >= 0 and add up to it.
+  double stages = 0.0;
+  for (const char *stage : {"neighbours", "porous_state", "pair_loops", "ppe_assembly", "ppe_transfer", "amg_setup",
+                            "krylov", "outputs_and_other"}) {
+    ASSERT_TRUE(s["stage_seconds"].contains(stage)) << stage;
+    EXPECT_GE(s["stage_seconds"][stage].get<double>(), 0.0) << stage;
+    stages += s["stage_seconds"][stage].get<double>();
+  }
+  EXPECT_GT(s["stage_seconds"]["krylov"].get<double>(), 0.0);
+  EXPECT_NEAR(stages, s["wall_time"].get<double>(), 1e-9 * s["wall_time"].get<double>() + 1e-12);
+  EXPECT_GE(s["amg_rebuilds"].get<int>(), 1);
   std::ifstream csv(out / "probes.csv");
   std::string header;
   std::getline(csv, header);
@@ -233,6 +244,7 @@ TEST(IsphRun, DamagedCheckpointIsRefusedNamingTheDataset) {
   };
   expect_refused("kind", [](RunCheckpoint &c) { c.particles.kind[0] = static_cast<ParticleKind>(200); });
   expect_refused("time", [](RunCheckpoint &c) { c.time = NAN; });
+  expect_refused("stage_seconds_krylov", [](RunCheckpoint &c) { c.stages.krylov = -1.0; });
   expect_refused("volume", [&](RunCheckpoint &c) { c.particles.volume[fluid] = 0.0; });
   expect_refused("volume_fraction", [&](RunCheckpoint &c) { c.particles.volume_fraction[fluid] = 200.0; });
   expect_refused("position", [](RunCheckpoint &c) { c.particles.position[3].x() = INFINITY; });
@@ -240,6 +252,9 @@ TEST(IsphRun, DamagedCheckpointIsRefusedNamingTheDataset) {
   expect_refused("solver_columns", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.columns[0] = 1 << 30; });
   expect_refused("solver_row_offsets", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.row_offsets[1] = -5; });
   expect_refused("solver_values", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.values[0] = NAN; });
+  ASSERT_EQ(good.linear_solver.setup_row_ids.size(), static_cast<std::size_t>(good.linear_solver.setup_matrix.rows));
+  expect_refused("solver_row_ids", [](RunCheckpoint &c) { c.linear_solver.setup_row_ids.pop_back(); });
+  expect_refused("solver_row_ids", [](RunCheckpoint &c) { c.linear_solver.setup_row_ids[1] = c.linear_solver.setup_row_ids[0]; });
   expect_refused("next_probe", [](RunCheckpoint &c) { c.next_probe = -1.0; });
   expect_refused("id", [](RunCheckpoint &c) { c.particles.id[1] = c.particles.id[0]; });
   expect_refused("free_surface", [&](RunCheckpoint &c) { c.particles.free_surface[fluid] = 77; });
