@@ -75,7 +75,10 @@ class DamBreakPeer(Application):
         if self.step_count == self.options.warmup + self.options.steps:
             wall = time.perf_counter() - self.t0
             steps = self.options.steps
-            row = {"code": "pysph " + self.options.scheme, "fluid_particles": self.fluid_count,
+            code = "pysph " + self.options.scheme
+            if getattr(self.options, "tolerance", None) is not None:  # IISPH's --tolerance
+                code += " tolerance %g" % self.options.tolerance
+            row = {"code": code, "fluid_particles": self.fluid_count,
                    "threads": os.environ.get("OMP_NUM_THREADS", ""), "dt": self.options.dt, "steps": steps,
                    "ms_per_step": 1e3 * wall / steps, "fluid_particle_steps_per_s": self.fluid_count * steps / wall,
                    "simulated_s_per_wall_s": steps * self.options.dt / wall}

@@ -5,8 +5,10 @@
 # dt over the measured steps, printed on stderr). PySPH compiles its kernels on a first run; the
 # script runs each scheme once untimed first. Run on a quiet machine.
 #
-#   bench/peers/run_peers.sh [BUILD_DIR] [CSV] [SIZES] [STEPS] [WARMUP]
-#       (defaults: build, bench/results/peers.csv, "10000 100000", 40, 10)
+#   bench/peers/run_peers.sh [BUILD_DIR] [CSV] [SIZES] [STEPS] [WARMUP] [IISPH_TOLERANCE]
+#       (defaults: build, bench/results/peers.csv, "10000 100000", 40, 10, its own 1e-2)
+# With IISPH_TOLERANCE only IISPH runs, at that relative density error (its --tolerance), e.g.
+# 1e-4, the 0.01 % DFSPH ran at in issue 13's survey.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
@@ -14,6 +16,13 @@ csv=${2:-bench/results/peers.csv}
 sizes=${3:-10000 100000}
 steps=${4:-40}
 warmup=${5:-10}
+tolerance=${6:-}
+schemes="sisph iisph"
+extra=""
+if [ -n "$tolerance" ]; then
+  schemes=iisph
+  extra="--tolerance $tolerance"
+fi
 mkdir -p "$(dirname "$csv")"
 rm -f "$csv"
 work=$(mktemp -d)
@@ -30,10 +39,11 @@ for fluid in $sizes; do
     dt=$(sed -n 's/^measured steps: mean dt \([^ ]*\) s.*/\1/p' "$work/isph.err")
     tail -1 "$work/isph.csv" | awk -F, -v t="$threads" -v dt="$dt" -v s="$steps" \
       '{ printf "isph,%s,%s,%s,%s,%s,%s,%.6g\n", $3, t, dt, s, $10, $8, dt * 1000 / $10 }' >>"$csv"
-    for scheme in sisph iisph; do
+    for scheme in $schemes; do
       rm -f "$work/row.csv"
+      # shellcheck disable=SC2086 # $extra is words
       OMP_NUM_THREADS=$threads /usr/bin/python3 "$here/pysph_dam_break.py" --scheme "$scheme" --fluid "$fluid" \
-        --dt "$dt" --steps "$steps" --warmup "$warmup" --openmp --disable-output -d "$work/run" -q \
+        --dt "$dt" --steps "$steps" --warmup "$warmup" --openmp --disable-output -d "$work/run" -q $extra \
         --bench-csv "$work/row.csv" >/dev/null 2>&1 || echo "pysph $scheme at $fluid failed" >&2
       [ -f "$work/row.csv" ] && tail -1 "$work/row.csv" >>"$csv"
     done
