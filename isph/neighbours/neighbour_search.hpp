@@ -31,8 +31,12 @@ class NeighbourSearch {
 
  private:
   void build(const StepContext<dim> &context, const ParticleSet<dim> &particles);
+  /// The fluid–wall list's particles (fluid, wall, dummy, buffer): those it lists and finds.
+  const std::vector<std::uint8_t> &wanted(const ParticleSet<dim> &particles);
 
   NeighbourList<dim> all_, skeleton_;
+  CellIndex<dim> order_;  ///< the cell order of a re-sort (kept: no reallocation per re-sort)
+  std::vector<std::uint8_t> wanted_;
   bool force_rebuild_ = true;
 };
 
