@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -82,11 +83,19 @@ std::vector<int> offsets_in_order(const CsrMatrix &A, const RowMap &map) {
   return offsets;
 }
 
+/// The diagonal entry of row r (1 if it has none).
+double diagonal_of(const CsrMatrix &M, int r) {
+  for (int e = M.row_offsets[r]; e < M.row_offsets[r + 1]; ++e)
+    if (M.columns[e] == r) return M.values[e];
+  return 1.0;
+}
+
 /// The entries of A in the hierarchy's order, each row's diagonal first (the IJ interface's order,
 /// which the smoothers rely on), the others in the order given, renumbered; a row that has gone
-/// is an identity row scaled by `diagonal` (right-hand side 0: decoupled, its solution 0).
-void fill_in_order(const CsrMatrix &A, const RowMap &map, const std::vector<double> &diagonal,
-                   const std::vector<int> &offsets, HYPRE_Int *columns, HYPRE_Complex *values) {
+/// is an identity row scaled like the set-up matrix's row (right-hand side 0: decoupled, its
+/// solution 0).
+void fill_in_order(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup, const std::vector<int> &offsets,
+                   HYPRE_Int *columns, HYPRE_Complex *values) {
   const int rows = static_cast<int>(offsets.size()) - 1;
 #pragma omp parallel for schedule(static) if (rows >= 20000)
   for (int s = 0; s < rows; ++s) {
@@ -94,7 +103,7 @@ void fill_in_order(const CsrMatrix &A, const RowMap &map, const std::vector<doub
     int k = offsets[s];
     if (r < 0) {
       columns[k] = s;
-      values[k] = diagonal[s];
+      values[k] = diagonal_of(setup, s);
       continue;
     }
     const int begin = A.row_offsets[r], end = A.row_offsets[r + 1];
@@ -122,7 +131,7 @@ class HypreMatrix {
 /// order straight into the arrays hypre allocates. No off-process block.
 class DirectParCsrMatrix final : public HypreMatrix {
  public:
-  DirectParCsrMatrix(const CsrMatrix &A, const RowMap &map, const std::vector<double> &diagonal) {
+  DirectParCsrMatrix(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup) {
     const std::vector<int> offsets = offsets_in_order(A, map);
     const int rows = map.rows(A);
     HYPRE_BigInt starts[2] = {0, rows};
@@ -131,7 +140,7 @@ class DirectParCsrMatrix final : public HypreMatrix {
     check(hypre_ParCSRMatrixInitialize(matrix_), "ParCSRMatrixInitialize");
     hypre_CSRMatrix *diag = hypre_ParCSRMatrixDiag(matrix_);
     std::copy(offsets.begin(), offsets.end(), hypre_CSRMatrixI(diag));
-    fill_in_order(A, map, diagonal, offsets, hypre_CSRMatrixJ(diag), hypre_CSRMatrixData(diag));
+    fill_in_order(A, map, setup, offsets, hypre_CSRMatrixJ(diag), hypre_CSRMatrixData(diag));
     hypre_ParCSRMatrixSetNumNonzeros(matrix_);
     check(hypre_MatvecCommPkgCreate(matrix_), "MatvecCommPkgCreate");
   }
@@ -147,8 +156,8 @@ class DirectParCsrMatrix final : public HypreMatrix {
 /// Through hypre's IJ interface (the reference the direct fill is tested bit-identical against).
 class IjMatrix final : public HypreMatrix {
  public:
-  IjMatrix(const CsrMatrix &A, const RowMap &map, const std::vector<double> &diagonal)
-      : IjMatrix(map.identity ? A : in_order(A, map, diagonal)) {}
+  IjMatrix(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup)
+      : IjMatrix(map.identity ? A : in_order(A, map, setup)) {}
   explicit IjMatrix(const CsrMatrix &A) {
     const HYPRE_BigInt last = A.rows - 1;
     check(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, last, 0, last, &ij_), "IJMatrixCreate");
@@ -173,13 +182,13 @@ class IjMatrix final : public HypreMatrix {
   HYPRE_ParCSRMatrix parcsr() const override { return parcsr_; }
 
  private:
-  static CsrMatrix in_order(const CsrMatrix &A, const RowMap &map, const std::vector<double> &diagonal) {
+  static CsrMatrix in_order(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup) {
     CsrMatrix P;
     P.rows = map.rows(A);
     P.row_offsets = offsets_in_order(A, map);
     P.columns.resize(P.row_offsets.back());
     P.values.resize(P.row_offsets.back());
-    fill_in_order(A, map, diagonal, P.row_offsets, P.columns.data(), P.values.data());
+    fill_in_order(A, map, setup, P.row_offsets, P.columns.data(), P.values.data());
     return P;
   }
 
@@ -243,11 +252,13 @@ class HypreAmgSolver final : public LinearSolver {
                           const std::vector<std::uint64_t> *row_ids) override {
     LinearSolveReport report;
     const auto t0 = std::chrono::steady_clock::now();
-    if (!rebuild_ && !match_rows(A, row_ids)) rebuild_ = true;
-    if (rebuild_) map_ = RowMap{};
-    std::unique_ptr<HypreMatrix> matrix = hand_over(A, map_);
-    const HypreVector rhs = map_.identity ? HypreVector(b) : HypreVector(map_.gather(b));
-    HypreVector solution = map_.identity ? HypreVector(x) : HypreVector(map_.gather(x));
+    std::optional<RowMap> matched;
+    if (!rebuild_) matched = match_rows(A, row_ids);
+    if (!matched) rebuild_ = true;
+    const RowMap map = rebuild_ ? RowMap{} : *matched;
+    std::unique_ptr<HypreMatrix> matrix = hand_over(A, map);
+    const HypreVector rhs = map.identity ? HypreVector(b) : HypreVector(map.gather(b));
+    HypreVector solution = map.identity ? HypreVector(x) : HypreVector(map.gather(x));
     const auto ta = std::chrono::steady_clock::now();
     if (rebuild_) {
       destroy_amg();
@@ -300,12 +311,12 @@ class HypreAmgSolver final : public LinearSolver {
     }
     HYPRE_ClearAllErrors();
     (void)code;  // convergence is judged from the residual below
-    if (map_.identity) {
+    if (map.identity) {
       solution.get(x);
     } else {
-      std::vector<double> in_setup_order(map_.from_setup.size());
+      std::vector<double> in_setup_order(map.from_setup.size());
       solution.get(in_setup_order);
-      for (std::size_t r = 0; r < x.size(); ++r) x[r] = in_setup_order[map_.to_setup[r]];
+      for (std::size_t r = 0; r < x.size(); ++r) x[r] = in_setup_order[map.to_setup[r]];
     }
     const auto t2 = std::chrono::steady_clock::now();
 
@@ -322,29 +333,29 @@ class HypreAmgSolver final : public LinearSolver {
 
  private:
   std::unique_ptr<HypreMatrix> hand_over(const CsrMatrix &A, const RowMap &map = RowMap{}) const {
-    if (settings_.transfer == "ij") return std::make_unique<IjMatrix>(A, map, setup_diagonal_);
-    return std::make_unique<DirectParCsrMatrix>(A, map, setup_diagonal_);
+    if (settings_.transfer == "ij") return std::make_unique<IjMatrix>(A, map, setup_matrix_);
+    return std::make_unique<DirectParCsrMatrix>(A, map, setup_matrix_);
   }
 
-  /// Finds where A's rows sit in the hierarchy (map_); false if some row is new to it.
-  bool match_rows(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids) {
-    map_ = RowMap{};
-    if (!row_ids || setup_ids_.empty()) return A.rows == rows_;
+  /// Where A's rows sit in the hierarchy; none if some row is new to it.
+  std::optional<RowMap> match_rows(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids) const {
+    if (!row_ids || setup_ids_.empty()) return A.rows == rows_ ? std::optional<RowMap>(RowMap{}) : std::nullopt;
     if (row_ids->size() != static_cast<std::size_t>(A.rows))
       throw std::logic_error("hypre solver: one global id per row expected");
-    if (A.rows > rows_) return false;
-    if (A.rows == rows_ && *row_ids == setup_ids_) return true;
-    map_.identity = false;
-    map_.to_setup.resize(A.rows);
-    map_.from_setup.assign(rows_, -1);
+    if (A.rows > rows_) return std::nullopt;
+    if (A.rows == rows_ && *row_ids == setup_ids_) return RowMap{};
+    RowMap map;
+    map.identity = false;
+    map.to_setup.resize(A.rows);
+    map.from_setup.assign(rows_, -1);
     for (int r = 0; r < A.rows; ++r) {
       const std::uint64_t id = (*row_ids)[r];
       const auto it = std::lower_bound(setup_order_.begin(), setup_order_.end(), std::make_pair(id, 0));
-      if (it == setup_order_.end() || it->first != id) return false;
-      map_.to_setup[r] = it->second;
-      map_.from_setup[it->second] = r;
+      if (it == setup_order_.end() || it->first != id) return std::nullopt;
+      map.to_setup[r] = it->second;
+      map.from_setup[it->second] = r;
     }
-    return true;
+    return map;
   }
 
   void build_amg(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids, const HypreMatrix &matrix,
@@ -362,10 +373,6 @@ class HypreAmgSolver final : public LinearSolver {
     check(HYPRE_BoomerAMGSetup(amg_, matrix.parcsr(), rhs.par(), solution.par()), "BoomerAMGSetup");
     rows_ = A.rows;
     setup_matrix_ = A;
-    setup_diagonal_.assign(A.rows, 1.0);
-    for (int r = 0; r < A.rows; ++r)
-      for (int e = A.row_offsets[r]; e < A.row_offsets[r + 1]; ++e)
-        if (A.columns[e] == r) setup_diagonal_[r] = A.values[e];
     setup_ids_.clear();
     setup_order_.clear();
     if (row_ids && row_ids->size() == static_cast<std::size_t>(A.rows)) {
@@ -386,10 +393,8 @@ class HypreAmgSolver final : public LinearSolver {
   HYPRE_Solver amg_ = nullptr;
   std::unique_ptr<HypreMatrix> fine_matrix_;
   CsrMatrix setup_matrix_;
-  std::vector<double> setup_diagonal_;                    ///< of the set-up matrix, for rows that have gone
-  std::vector<std::uint64_t> setup_ids_;                  ///< the global id of each hierarchy row
+  std::vector<std::uint64_t> setup_ids_;                    ///< the global id of each hierarchy row
   std::vector<std::pair<std::uint64_t, int>> setup_order_;  ///< (id, hierarchy row), by id
-  RowMap map_;                                            ///< of the current solve
   int rows_ = -1;
   bool rebuild_ = true;
   int iterations_after_rebuild_ = 1;

@@ -34,7 +34,9 @@ struct StageSeconds {
     amg_rebuilds += r.ppe.preconditioner_rebuilt;
   }
   double total() const {
-    return neighbours + porous_state + pair_loops + ppe_assembly + ppe_transfer + amg_setup + krylov;
+    double t = 0.0;
+    visit(*this, [&](const char *, double seconds) { t += seconds; });
+    return t;
   }
   /// f(name, seconds) for each stage, in the order of isph_bench's columns (S: [const] StageSeconds).
   template <typename S, typename F>
