@@ -6,6 +6,9 @@
 #include <stdexcept>
 
 #include <gmsh.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace isph {
 
@@ -28,20 +31,33 @@ double QuadMesh::cell_area(std::size_t cell) const {
 
 namespace {
 
-// gmsh keeps global state: one model at a time, set up and torn down around each use.
+// gmsh keeps global state: one model at a time, set up and torn down around each use. It also sets
+// the process's OpenMP team size from General.NumThreads (to 1 here), which the session gives back:
+// the particle steps after a seepage start ran on one thread where the caller had asked for more.
 std::mutex gmsh_mutex;
 
 class GmshSession {
  public:
   GmshSession() {
+#ifdef _OPENMP
+    caller_threads_ = omp_get_max_threads();
+#endif
     gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
     gmsh::option::setNumber("General.Terminal", 0);
     gmsh::option::setNumber("General.NumThreads", 1);  // deterministic meshes
     gmsh::model::add("zones");
   }
-  ~GmshSession() { gmsh::finalize(); }
+  ~GmshSession() {
+    gmsh::finalize();
+#ifdef _OPENMP
+    omp_set_num_threads(caller_threads_);
+#endif
+  }
   GmshSession(const GmshSession &) = delete;
   GmshSession &operator=(const GmshSession &) = delete;
+
+ private:
+  int caller_threads_ = 1;
 };
 
 int add_polygon_surface(const Polygon &polygon, double size) {

@@ -53,9 +53,8 @@ class SignalGuard {
   void (*previous_term_)(int);
 };
 
-/// Sets the OpenMP team size: --threads, else OMP_NUM_THREADS, else all cores. Set explicitly (and
-/// again after a seepage start), because a library called earlier in the process may have lowered
-/// it: after the FE solve, omp_get_max_threads() returned 1 on 2 cores.
+/// Sets the OpenMP team size: --threads, else OMP_NUM_THREADS, else all cores. Set explicitly,
+/// because a library called earlier in the process may have lowered it.
 void use_threads(const RunOptions &options) {
 #ifdef _OPENMP
   int threads = options.threads;
@@ -90,7 +89,6 @@ class Run {
     // A run killed while writing (SIGKILL, a power cut) left its temporaries; this run owns the folder.
     for (const fs::path &d : {options_.output, options_.output / "snapshots"}) remove_stale_temporaries(d);
     ParticleSet<2> particles = initial_particles();
-    use_threads(options_);  // the FE solve of a seepage start may have changed the team size
     IsphSolver<2> solver(case_, std::move(particles));
     start(solver);
     SignalGuard signals;

@@ -9,7 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "isph/app/exit_codes.hpp"
+#include "isph/setup/case_schema.hpp"
+#include "isph/setup/seepage_start.hpp"
 #include "tests/app/cli_driver.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace isph {
 namespace {
@@ -97,6 +103,22 @@ TEST(RockfillDamDrain, CoarseRunFromTheSeepageStateAgreesWithTheReference) {
 
 TEST(RockfillProtectionLayer, ShortRunFromTheSeepageStateHoldsIt) {
   expect_short_run_holds_the_seepage_state("rockfill_protection_layer", {});
+}
+
+// The FE solve of a seepage start used to leave the OpenMP team at one thread, so a caller that set
+// the team size before it (isph_bench) stepped on one thread whatever it had asked for.
+TEST(SeepageStart, LeavesTheOpenMpTeamSizeAsItFoundIt) {
+#ifdef _OPENMP
+  const Case c = load_case(std::string(ISPH_SOURCE_DIR) + "/cases/rockfill_dam/case.yaml",
+                           {"isph.particle_spacing=0.04", "isph.initial_state=seepage"});
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(3);
+  (void)make_seepage_start(c, nullptr);
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  omp_set_num_threads(before);
+#else
+  GTEST_SKIP() << "built without OpenMP";
+#endif
 }
 
 }  // namespace
