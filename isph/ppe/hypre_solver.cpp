@@ -368,7 +368,12 @@ class HypreAmgSolver final : public LinearSolver {
     HYPRE_BoomerAMGSetInterpType(amg_, 6);    // extended+i
     HYPRE_BoomerAMGSetPMaxElmts(amg_, 4);
     HYPRE_BoomerAMGSetStrongThreshold(amg_, 0.25);
-    HYPRE_BoomerAMGSetRelaxType(amg_, 6);  // hybrid symmetric Gauss–Seidel
+    // One hybrid Gauss–Seidel sweep forward on the way down and one backward on the way up, Gaussian
+    // elimination on the coarsest level: half the smoothing work of a symmetric sweep on each leg,
+    // for about one more BiCGSTAB half-iteration (docs/performance.md, "The V-cycle's smoother").
+    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 3, 1);
+    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 4, 2);
+    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 9, 3);
     HYPRE_BoomerAMGSetNumSweeps(amg_, 1);
     check(HYPRE_BoomerAMGSetup(amg_, matrix.parcsr(), rhs.par(), solution.par()), "BoomerAMGSetup");
     rows_ = A.rows;
