@@ -62,7 +62,7 @@ const CaseSchema &shared_case_schema() {
     {"isph.smoothing_ratio", "number", "-", "1.2", "h = ratio · (V_0 / min n_w)^(1/D) (formulation §7)"},
     {"isph.lattice_origin", "point", "m", "[0, 0]", "particles sit at origin + (k + ½) d"},
     {"isph.neighbour_skin", "number", "-", "0.1", "Verlet skin of the neighbour list, as a fraction of h"},
-    {"isph.reorder_interval", "integer", "-", "20", "steps between physical re-sorts of the particles by cell key"},
+    {"isph.reorder_interval", "integer", "-", "20", "steps from one physical re-sort of the particles by cell key to the next (an open boundary's exchange also re-sorts)"},
     {"isph.divergence_check_interval", "integer", "-", "10", "steps between evaluations of the post-projection divergence error (summary.json max_divergence_error; 1: every step)"},
     {"isph.cfl", "number", "-", "0.2", "Courant number C_r in Δt = C_r d_0 / (largest particle speed)"},
     {"isph.dt_max", "number", "s", "2.0e-3", "largest time step Δt_max"},

@@ -16,7 +16,7 @@ namespace isph {
 namespace {
 /// 2: the whole particle field table; 3: open-boundary counts; 4: the case identity, checked on read;
 /// 5: a CRC-32 per dataset; 6: the global ids of the AMG set-up matrix's rows, the stage split.
-const char *const format = "isph-checkpoint-6";
+const char *const format = "isph-checkpoint-7";
 [[noreturn]] void fail(const std::filesystem::path &file, const std::string &dataset, const std::string &what) {
   throw std::runtime_error(file.string() + ": " + dataset + ": " + what + " (the checkpoint is damaged; restart from an earlier one or rerun)");
 }
@@ -35,6 +35,7 @@ void require_finite(const std::filesystem::path &file, const std::string &datase
 void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
   if (!std::isfinite(c.time) || c.time < 0.0) fail(file, "time", "expected a finite time >= 0");
   if (c.step < 0) fail(file, "step", "expected a step count >= 0");
+  if (c.resorted_at_step > c.step) fail(file, "resorted_at_step", "expected a step <= step " + std::to_string(c.step));
   StageSeconds::visit(c.stages, [&](const char *name, double t) {
     if (!std::isfinite(t) || t < 0.0) fail(file, std::string("stage_seconds_") + name, "expected a finite time >= 0");
   });
@@ -118,6 +119,7 @@ void write_checkpoint(const std::filesystem::path &file, const RunCheckpoint &c)
     f.set_attribute("fluid_entered", c.fluid_entered);
     f.set_attribute("fluid_left", c.fluid_left);
     f.set_attribute("next_id", static_cast<std::int64_t>(c.next_id));
+    f.set_attribute("resorted_at_step", static_cast<std::int64_t>(c.resorted_at_step));
     f.set_attribute("steady_time", c.steady_time);
     StageSeconds::visit(c.stages, [&](const char *name, double t) { f.set_attribute(std::string("stage_seconds_") + name, t); });
     f.set_attribute("amg_rebuilds", static_cast<std::int64_t>(c.stages.amg_rebuilds));
@@ -176,6 +178,7 @@ RunCheckpoint read_checkpoint(const std::filesystem::path &file) {
   c.fluid_entered = f.attribute_int("fluid_entered");
   c.fluid_left = f.attribute_int("fluid_left");
   c.next_id = static_cast<std::uint64_t>(f.attribute_int("next_id"));
+  c.resorted_at_step = f.attribute_int("resorted_at_step");
   c.steady_time = f.attribute_double("steady_time");
   StageSeconds::visit(c.stages, [&](const char *name, double &t) { t = f.attribute_double(std::string("stage_seconds_") + name); });
   c.stages.amg_rebuilds = f.attribute_int("amg_rebuilds");

@@ -22,6 +22,7 @@ struct RunCheckpoint {
   LinearSolverState linear_solver;
   std::int64_t fluid_entered = 0, fluid_left = 0;  ///< through the open boundaries since the start
   std::uint64_t next_id = 0;                       ///< the id the next spawned particle takes
+  long resorted_at_step = 0;                       ///< the step whose starting state was last re-sorted
   // run driver
   double next_output = 0.0, next_probe = 0.0, next_checkpoint = 0.0;
   std::vector<SnapshotRecord> snapshots;

@@ -3,10 +3,10 @@
 // and buffer particles among themselves, and, with `isph.skeleton_sums: direct`, fluid particles to
 // the skeleton points separately (only the fluid fraction needs them, and there are many of them;
 // by default the skeleton table replaces them). They are rebuilt when some
-// particle has moved more than half the skin, or when forced (start, restart). Every
-// `reorder_interval` steps the particles are physically re-sorted by cell key, which keeps pair
-// loops streaming through memory; tying the re-sort to the step count (not to the list history)
-// keeps restarts bit-identical.
+// particle has moved more than half the skin, or when forced (start, restart). `reorder_interval`
+// steps after the last re-sort (the solver's schedule, checkpointed so that restarts stay
+// bit-identical) the particles are physically re-sorted by cell key, which keeps pair loops
+// streaming through memory.
 #include "isph/neighbours/neighbour_list.hpp"
 #include "isph/particles/particle_set.hpp"
 #include "isph/step/step_context.hpp"

@@ -50,7 +50,8 @@ IsphSolver<dim>::IsphSolver(const Case &c, ParticleSet<dim> particles)
       gradient_correction_(gradient_correction_of(schemes_)),
       pressure_equation_(context_, laplacian_of(schemes_, context_)),
       linear_solver_(make_linear_solver(linear_solver_settings(c.isph.ppe))),
-      particles_(std::move(particles)) {
+      particles_(std::move(particles)),
+      resorted_at_step_(-context_.settings.reorder_interval) {
   for (const std::uint64_t id : particles_.id) next_id_ = std::max(next_id_, id + 1);
   if (!context_.medium.empty() && context_.settings.skeleton_sums == SkeletonSums::table) {
     skeleton_table_ = SkeletonTable<dim>(context_, particles_);
@@ -79,8 +80,10 @@ StepReport IsphSolver<dim>::advance() {
   // Δt from u^k (formulation §15; §11 computes it at the end of the previous step: the same number).
   s.dt = report.dt = stable_time_step(context_, particles_);
   require_time_step_above_floor(context_, particles_, s.dt, step_, time_);
-  update_neighbours(step_ % context_.settings.reorder_interval == 0 ? Resort::scheduled : Resort::no,
-                    report);  // 1. neighbours at r^k
+  // Re-sorting restores the cache locality of the pair loops; one after an exchange does that as
+  // well, so the schedule counts from the last re-sort of either kind.
+  const bool resort_due = step_ - resorted_at_step_ >= context_.settings.reorder_interval;
+  update_neighbours(resort_due ? Resort::scheduled : Resort::no, report);  // 1. neighbours at r^k
   {
     Stopwatch pairs(report.t_pairs);
     // 2.–3. State k: porous state, walls (with the ghost velocities of the viscous term), kernel
@@ -143,6 +146,7 @@ void IsphSolver<dim>::update_neighbours(Resort resort, StepReport &report) {
   // A scheduled re-sort also refreshes the AMG hierarchy (kept longer, it goes stale in a fast
   // flow: docs/performance.md). After an exchange the solver follows the renumbered rows by id.
   if (update.resorted && resort == Resort::scheduled) linear_solver_->invalidate();
+  if (update.resorted) resorted_at_step_ = resort == Resort::after_exchange ? step_ + 1 : step_;
   report.neighbours_rebuilt |= update.rebuilt;
 }
 
@@ -190,7 +194,7 @@ void IsphSolver<dim>::solve_pressure(StepReport &report) {
 
 template <int dim>
 typename IsphSolver<dim>::Checkpoint IsphSolver<dim>::checkpoint() const {
-  return {time_, step_, linear_solver_->state(), open_counts_, next_id_};
+  return {time_, step_, linear_solver_->state(), open_counts_, next_id_, resorted_at_step_};
 }
 
 template <int dim>
@@ -199,6 +203,7 @@ void IsphSolver<dim>::restore(const Checkpoint &c) {
   step_ = c.step;
   open_counts_ = c.open_boundaries;
   next_id_ = std::max(next_id_, c.next_id);
+  resorted_at_step_ = c.resorted_at_step;
   neighbours_.force_rebuild();
   linear_solver_->restore(c.linear_solver);
 }

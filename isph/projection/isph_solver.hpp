@@ -40,13 +40,15 @@ class IsphSolver {
 
   /// What, besides the particles (which hold every field that influences the next step), a restart
   /// needs to repeat the uninterrupted run bit for bit: neighbour sums do not depend on the list
-  /// history, re-sorts happen at fixed steps, the AMG hierarchy is rebuilt from its saved matrix.
+  /// history, the next scheduled re-sort follows from the last one, the AMG hierarchy is rebuilt
+  /// from its saved matrix.
   struct Checkpoint {
     double time;
     long step;
     LinearSolverState linear_solver;
     OpenBoundaryCounts open_boundaries;
     std::uint64_t next_id;  ///< the global id the next spawned particle takes
+    long resorted_at_step;  ///< the step whose starting state was last re-sorted by cell key
   };
   Checkpoint checkpoint() const;
   void restore(const Checkpoint &checkpoint);
@@ -90,6 +92,7 @@ class IsphSolver {
   long step_ = 0;
   OpenBoundaryCounts open_counts_;
   std::uint64_t next_id_ = 0;
+  long resorted_at_step_;  ///< see Checkpoint; a fresh start re-sorts at step 0
   bool exchanged_ = false;  ///< the last step changed the particle set
 };
 

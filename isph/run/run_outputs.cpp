@@ -95,6 +95,7 @@ void RunOutputs::write_checkpoint(const IsphSolver<2> &solver, double wall_secon
   out.fluid_entered = c.open_boundaries.entered;
   out.fluid_left = c.open_boundaries.left;
   out.next_id = c.next_id;
+  out.resorted_at_step = c.resorted_at_step;
   out.wall_seconds = wall_seconds;
   isph::write_checkpoint(directory_ / "checkpoint.h5", out);
 }

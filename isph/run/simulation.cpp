@@ -151,7 +151,7 @@ class Run {
   void start(IsphSolver<2> &solver) {
     if (options_.restart) {
       solver.restore({state_.time, state_.step, state_.linear_solver, {state_.fluid_entered, state_.fluid_left},
-                      state_.next_id});
+                      state_.next_id, state_.resorted_at_step});
     } else {
       // After the solver's first evaluation of φ: Σ φ_i V_i = N V_0 from here on (formulation §5.4).
       state_.initial_fluid_volume = fluid_volume(solver.particles());

@@ -5,6 +5,7 @@
 // synthetic records.
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -67,20 +68,23 @@ TEST(OpenBoundaries, SpawnedParticlesHaveFreshIdsAndTheSetStaysCellSorted) {
 }
 
 // The tank rises at q/W: the gauge level and the bed pressure head follow H(t) = H0 + q t / W.
-// Readings are medians over 0.5 s (21 samples): the instantaneous bed head has isolated spikes of up
-// to 5 cm when a column enters, and the gauge (highest particle + d_0/2) reads a disordered surface
-// high by up to 6 mm (measured every 0.25 s to t = 4 s). Tolerance 6 mm: after 4 s the level has
-// risen 100 mm, so a blocked inlet or a doubled discharge misses by 16 times the tolerance
-// (docs/validation.md §6).
+// Readings over t = 3–4 s (41 samples): the instantaneous bed head has isolated spikes of up to 5 cm
+// when a column enters (so its median is taken), and the gauge (highest particle + d_0/2) reads a
+// disordered surface 3–6 mm high (its mean is the steadier figure). Four solver variants that differ
+// only in round-off put the gauge's mean at 3.2–4.6 mm and the bed's median at 2.7–5.1 mm; the
+// medians of 3.5–4 s alone spread over 3.4–9.0 mm, a draw rather than a measurement
+// (docs/validation.md §6.1). Tolerance 6 mm: after 4 s the level has risen 100 mm, so a blocked
+// inlet or a doubled discharge misses by more than 12 times the tolerance.
 TEST(OpenBoundaries, TankFilledThroughASubmergedInletRisesAtQOverW) {
   testing_support::SolverRun run(filling_tank);
   const double q = 0.01, W = 0.4, H0 = 0.1;
-  std::vector<double> gauge, bed, level, buffer;
-  for (double t = 3.5; t <= 4.0 + 1e-9; t += 0.025) {
+  std::vector<double> gauge, bed, buffer;  // each against H(t) or the gauge at the same instant
+  for (double t = 3.0; t <= 4.0 + 1e-9; t += 0.025) {
     run.run_to(t);
-    level.push_back(H0 + q * run.solver->time() / W);
-    gauge.push_back(run.solver->surface_elevation_at(0.3));
-    bed.push_back(run.solver->pressure_head_at(Vec2(0.3, 0.0)));
+    const double H = H0 + q * run.solver->time() / W;
+    const double level = run.solver->surface_elevation_at(0.3);
+    gauge.push_back(level - H);
+    bed.push_back(run.solver->pressure_head_at(Vec2(0.3, 0.0)) - H);
     // The buffer's first column: its mean extrapolated total head p/(ρ_0 g) + y.
     const ParticleSet<2> &p = run.particles();
     double head = 0.0;
@@ -91,15 +95,14 @@ TEST(OpenBoundaries, TankFilledThroughASubmergedInletRisesAtQOverW) {
       ++column;
     }
     ASSERT_GT(column, 0);
-    buffer.push_back(head / column - gauge.back());
+    buffer.push_back(head / column - level);
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  const double H = median(level);
-  EXPECT_NEAR(median(gauge), H, 6e-3);
-  EXPECT_NEAR(median(bed), H, 6e-3);
+  EXPECT_NEAR(std::accumulate(gauge.begin(), gauge.end(), 0.0) / gauge.size(), 0.0, 6e-3);
+  EXPECT_NEAR(median(bed), 0.0, 6e-3);
   // The buffer's pressures follow the reservoir: the extrapolated total head of the buffer's first
   // column is the reservoir's level within 4.5 mm (the dynamic head U²/2g is 1.4 mm), a median over
   // the same samples (it spikes with the bed head; at single instants it was 0.4–37 mm off).
