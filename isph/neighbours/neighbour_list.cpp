@@ -44,26 +44,34 @@ void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<
     }
   };
 
-  // Two passes: count, then fill at the prefix-summed offsets.
+  // One distance pass: each block of particles collects its lists in its own buffer (kept between
+  // builds), then the blocks are copied in order to the prefix-summed offsets. Counting first and
+  // filling in a second pass measured every distance twice.
+  constexpr std::size_t block = 256;
+  const std::size_t blocks = (n + block - 1) / block;
+  if (block_lists_.size() < blocks) block_lists_.resize(blocks);
   offsets_.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!wanted[i]) continue;
-    std::uint64_t c = 0;
-    visit(i, [&](std::uint32_t) { ++c; });
-    offsets_[i + 1] = c;
+#pragma omp parallel for schedule(dynamic, 1) if (n >= parallel_threshold)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::vector<std::uint32_t> list;  // a local header: the blocks' headers share cache lines
+    list.swap(block_lists_[b]);
+    list.clear();
+    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+      if (!wanted[i]) continue;
+      const std::size_t first = list.size();
+      visit(i, [&](std::uint32_t j) { list.push_back(j); });
+      // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
+      // support add nothing), which keeps restarts bit-identical.
+      std::sort(list.begin() + static_cast<std::ptrdiff_t>(first), list.end());
+      offsets_[i + 1] = list.size() - first;
+    }
+    block_lists_[b].swap(list);
   }
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
   indices_.resize(offsets_[n]);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!wanted[i]) continue;
-    std::uint64_t at = offsets_[i];
-    visit(i, [&](std::uint32_t j) { indices_[at++] = j; });
-    // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
-    // support add nothing), which keeps restarts bit-identical.
-    std::sort(indices_.begin() + offsets_[i], indices_.begin() + offsets_[i + 1]);
-  }
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::size_t b = 0; b < blocks; ++b)
+    std::copy(block_lists_[b].begin(), block_lists_[b].end(), indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[b * block]));
   built_at_ = position;
 }
 

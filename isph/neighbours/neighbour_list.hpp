@@ -39,6 +39,7 @@ class NeighbourList {
   std::vector<std::uint32_t> indices_;
   std::vector<Vec<dim>> built_at_;
   CellIndex<dim> cells_;  ///< kept between builds (no reallocation, no page faults per step)
+  std::vector<std::vector<std::uint32_t>> block_lists_;  ///< each block's lists during a build, kept too
 };
 
 }  // namespace isph
