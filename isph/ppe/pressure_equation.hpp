@@ -49,8 +49,11 @@ class PressureEquation {
 
  private:
   /// Per-thread assembly buffers, kept between steps so that their memory is reused (fresh
-  /// allocations of this size cost page faults comparable to the assembly itself).
-  struct RowBuffer {
+  /// allocations of this size cost page faults comparable to the assembly itself). Cache-line
+  /// aligned: each thread writes its vectors' headers at every entry, and neighbouring buffers on
+  /// one line made the assembly at 10^5 on 2 threads 30 ms instead of 20 in some processes (as
+  /// malloc happened to place the array).
+  struct alignas(64) RowBuffer {
     std::vector<int> columns, lengths, slot, touched;
     std::vector<double> values, value;
     std::vector<std::pair<int, double>> entries;
