@@ -161,7 +161,7 @@ struct IsphSettings {
   double checkpoint_interval;  ///< [s]
   double probe_interval;       ///< [s]
   double neighbour_skin;  ///< fraction of h
-  int reorder_interval;  ///< steps between physical re-sorts by cell key
+  int reorder_interval;  ///< steps from one physical re-sort by cell key to the next (exchanges re-sort too)
   int divergence_check_interval = 10;  ///< steps between evaluations of the post-projection divergence error
   bool volume_variation;
   bool phi_weighted_viscosity;  ///< (ν/φ)∇·(φ∇u) rather than ν∇²u

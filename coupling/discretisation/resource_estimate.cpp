@@ -11,7 +11,7 @@ namespace {
 // Bytes per item, from measured peak resident memory (docs/hostile-input.md, "Resource
 // estimate"); each rounded up so that the estimate stays above what a run takes.
 constexpr double bytes_per_particle = 1500;  // field table, sort keys, cell lists, step scratch
-constexpr double bytes_per_pair = 40;        // neighbour index, kernel value and gradient
+constexpr double bytes_per_pair = 44;        // neighbour index and its build buffer, kernel value and gradient
 constexpr double bytes_per_ppe_entry = 60;   // CSR + hypre IJ + ParCSR copies + AMG levels
 constexpr double bytes_per_dof = 4000;       // sparsity, matrix, UMFPACK factors, vectors
 constexpr double fixed_bytes = 200e6;        // the program and its libraries (deal.II, MPI, hypre)

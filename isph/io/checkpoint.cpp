@@ -15,7 +15,8 @@ namespace isph {
 
 namespace {
 /// 2: the whole particle field table; 3: open-boundary counts; 4: the case identity, checked on read;
-/// 5: a CRC-32 per dataset; 6: the global ids of the AMG set-up matrix's rows, the stage split.
+/// 5: a CRC-32 per dataset; 6: the global ids of the AMG set-up matrix's rows, the stage split;
+/// 7: the step last re-sorted.
 const char *const format = "isph-checkpoint-7";
 [[noreturn]] void fail(const std::filesystem::path &file, const std::string &dataset, const std::string &what) {
   throw std::runtime_error(file.string() + ": " + dataset + ": " + what + " (the checkpoint is damaged; restart from an earlier one or rerun)");
@@ -35,7 +36,10 @@ void require_finite(const std::filesystem::path &file, const std::string &datase
 void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
   if (!std::isfinite(c.time) || c.time < 0.0) fail(file, "time", "expected a finite time >= 0");
   if (c.step < 0) fail(file, "step", "expected a step count >= 0");
-  if (c.resorted_at_step > c.step) fail(file, "resorted_at_step", "expected a step <= step " + std::to_string(c.step));
+  // A run re-sorts at least every reorder_interval (at most 1000000) steps; a fresh one holds −interval.
+  if (c.resorted_at_step > c.step || c.resorted_at_step < c.step - 1000000)
+    fail(file, "resorted_at_step", "expected a step in [step − 1000000, step] = [" + std::to_string(c.step - 1000000) +
+                                       ", " + std::to_string(c.step) + "]");
   StageSeconds::visit(c.stages, [&](const char *name, double t) {
     if (!std::isfinite(t) || t < 0.0) fail(file, std::string("stage_seconds_") + name, "expected a finite time >= 0");
   });

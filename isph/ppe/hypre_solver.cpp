@@ -370,7 +370,8 @@ class HypreAmgSolver final : public LinearSolver {
     HYPRE_BoomerAMGSetStrongThreshold(amg_, 0.25);
     // One hybrid Gauss–Seidel sweep forward on the way down and one backward on the way up, Gaussian
     // elimination on the coarsest level: half the smoothing work of a symmetric sweep on each leg,
-    // for about one more BiCGSTAB half-iteration (docs/performance.md, "The V-cycle's smoother").
+    // for about one more BiCGSTAB iteration (two V-cycles) per solve; still a symmetric cycle
+    // (docs/performance.md, "The V-cycle's smoother").
     HYPRE_BoomerAMGSetCycleRelaxType(amg_, 3, 1);
     HYPRE_BoomerAMGSetCycleRelaxType(amg_, 4, 2);
     HYPRE_BoomerAMGSetCycleRelaxType(amg_, 9, 3);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 
@@ -250,6 +251,7 @@ TEST(IsphRun, DamagedCheckpointIsRefusedNamingTheDataset) {
   expect_refused("position", [](RunCheckpoint &c) { c.particles.position[3].x() = INFINITY; });
   expect_refused("next_id", [](RunCheckpoint &c) { c.next_id = 0; });
   expect_refused("resorted_at_step", [](RunCheckpoint &c) { c.resorted_at_step = c.step + 1; });
+  expect_refused("resorted_at_step", [](RunCheckpoint &c) { c.resorted_at_step = std::numeric_limits<long>::min(); });
   expect_refused("solver_columns", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.columns[0] = 1 << 30; });
   expect_refused("solver_row_offsets", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.row_offsets[1] = -5; });
   expect_refused("solver_values", [](RunCheckpoint &c) { c.linear_solver.setup_matrix.values[0] = NAN; });

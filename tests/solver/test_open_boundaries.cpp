@@ -78,7 +78,7 @@ TEST(OpenBoundaries, SpawnedParticlesHaveFreshIdsAndTheSetStaysCellSorted) {
 TEST(OpenBoundaries, TankFilledThroughASubmergedInletRisesAtQOverW) {
   testing_support::SolverRun run(filling_tank);
   const double q = 0.01, W = 0.4, H0 = 0.1;
-  std::vector<double> gauge, bed, buffer;  // each against H(t) or the gauge at the same instant
+  std::vector<double> gauge, bed, buffer, spread;  // against H(t), or the gauge at the same instant
   for (double t = 3.0; t <= 4.0 + 1e-9; t += 0.025) {
     run.run_to(t);
     const double H = H0 + q * run.solver->time() / W;
@@ -87,15 +87,19 @@ TEST(OpenBoundaries, TankFilledThroughASubmergedInletRisesAtQOverW) {
     bed.push_back(run.solver->pressure_head_at(Vec2(0.3, 0.0)) - H);
     // The buffer's first column: its mean extrapolated total head p/(ρ_0 g) + y.
     const ParticleSet<2> &p = run.particles();
-    double head = 0.0;
+    double head = 0.0, lowest = 1e9, highest = -1e9;
     int column = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] != ParticleKind::buffer || p.position[i].x() < -0.02) continue;
-      head += p.pressure[i] / (1000 * 9.81) + p.position[i].y();
+      const double h = p.pressure[i] / (1000 * 9.81) + p.position[i].y();
+      head += h;
+      lowest = std::min(lowest, h);
+      highest = std::max(highest, h);
       ++column;
     }
     ASSERT_GT(column, 0);
     buffer.push_back(head / column - level);
+    spread.push_back(highest - lowest);
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -103,10 +107,13 @@ TEST(OpenBoundaries, TankFilledThroughASubmergedInletRisesAtQOverW) {
   };
   EXPECT_NEAR(std::accumulate(gauge.begin(), gauge.end(), 0.0) / gauge.size(), 0.0, 6e-3);
   EXPECT_NEAR(median(bed), 0.0, 6e-3);
-  // The buffer's pressures follow the reservoir: the extrapolated total head of the buffer's first
-  // column is the reservoir's level within 4.5 mm (the dynamic head U²/2g is 1.4 mm), a median over
-  // the same samples (it spikes with the bed head; at single instants it was 0.4–37 mm off).
+  // The buffer's pressures follow the reservoir: the mean extrapolated total head of the buffer's
+  // first column is the gauge's level within 4.5 mm (the dynamic head U²/2g is 1.4 mm), and the
+  // column is hydrostatic (its particles' total heads agree within 4.5 mm); medians over the same
+  // samples (the buffer spikes with the bed head: at single instants it was 0.4–37 mm off). Against
+  // the gauge, not H(t): the reservoir stands 3–5 mm above H(t) (the checks above).
   EXPECT_NEAR(median(buffer), 0.0, 4.5e-3);
+  EXPECT_LT(median(spread), 4.5e-3);
 }
 
 // The detector on synthetic records: columns time, one probe, V_in, V_out as probe_columns lays
