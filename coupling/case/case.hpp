@@ -149,6 +149,10 @@ enum class SkeletonSums {
   direct,  ///< summed over the skeleton points every step
 };
 
+/// The largest `isph.reorder_interval` a case may set (a checkpoint's last re-sort is at most this
+/// many steps old).
+constexpr int max_reorder_interval = 1000000;
+
 struct IsphSettings {
   double particle_spacing;  ///< d_0 [m]
   double skeleton_spacing;  ///< d_s [m] (defaults to d_0/2)

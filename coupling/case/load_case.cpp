@@ -367,7 +367,7 @@ class CaseReader {
       origin.fail("the lattice origin " + format_point(i.lattice_origin) + " lies more than 10^6 particle spacings from the domain; "
                   "positions origin + (k + ½) d_0 would lose digits (put it in or next to the domain)");
     i.neighbour_skin = s.get("neighbour_skin").nonnegative();
-    i.reorder_interval = s.get("reorder_interval").integer(1, 1000000);
+    i.reorder_interval = s.get("reorder_interval").integer(1, max_reorder_interval);
     i.divergence_check_interval = s.get("divergence_check_interval").integer(1, 1000000);
     const Field cfl = s.get("cfl");
     i.cfl = cfl.positive();

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "coupling/case/case.hpp"
 #include "isph/io/atomic_file.hpp"
 #include "isph/io/hdf5_file.hpp"
 #include "isph/io/particle_fields.hpp"
@@ -36,10 +37,11 @@ void require_finite(const std::filesystem::path &file, const std::string &datase
 void check_contents(const std::filesystem::path &file, const RunCheckpoint &c) {
   if (!std::isfinite(c.time) || c.time < 0.0) fail(file, "time", "expected a finite time >= 0");
   if (c.step < 0) fail(file, "step", "expected a step count >= 0");
-  // A run re-sorts at least every reorder_interval (at most 1000000) steps; a fresh one holds −interval.
-  if (c.resorted_at_step > c.step || c.resorted_at_step < c.step - 1000000)
-    fail(file, "resorted_at_step", "expected a step in [step − 1000000, step] = [" + std::to_string(c.step - 1000000) +
-                                       ", " + std::to_string(c.step) + "]");
+  // A run re-sorts at least every reorder_interval steps; a fresh one holds −reorder_interval.
+  if (c.resorted_at_step > c.step || c.resorted_at_step < c.step - max_reorder_interval)
+    fail(file, "resorted_at_step",
+         "expected a step in [step − " + std::to_string(max_reorder_interval) + ", step] = [" +
+             std::to_string(c.step - max_reorder_interval) + ", " + std::to_string(c.step) + "]");
   StageSeconds::visit(c.stages, [&](const char *name, double t) {
     if (!std::isfinite(t) || t < 0.0) fail(file, std::string("stage_seconds_") + name, "expected a finite time >= 0");
   });
