@@ -17,7 +17,12 @@ class WendlandQuintic {
 
  public:
   explicit WendlandQuintic(double h)
-      : h_(h), alpha_(dim == 2 ? 7.0 / (4.0 * M_PI * h * h) : 21.0 / (16.0 * M_PI * h * h * h)) {}
+      : h_(h),
+        alpha_(dim == 2 ? 7.0 / (4.0 * M_PI * h * h) : 21.0 / (16.0 * M_PI * h * h * h)),
+        alpha_h2_(alpha_ / (h_ * h_)),
+        F_scale_(alpha_ / h_ * 5.0),
+        F_over_r_scale_(alpha_h2_ * 5.0),
+        hl_scale_(alpha_h2_ * 7.5) {}
 
   double h() const { return h_; }
   double support() const { return 2.0 * h_; }
@@ -37,7 +42,7 @@ class WendlandQuintic {
     const double q = r / h_;
     if (q >= 2.0) return 0.0;
     const double s = 1.0 - 0.5 * q;
-    return alpha_ / h_ * 5.0 * q * s * s * s;
+    return F_scale_ * q * s * s * s;
   }
 
   /// F/r = −(1/r) dW/dr = (α/h²) 5 (1 − q/2)³, finite at r = 0.
@@ -45,7 +50,7 @@ class WendlandQuintic {
     const double q = r / h_;
     if (q >= 2.0) return 0.0;
     const double s = 1.0 - 0.5 * q;
-    return alpha_ / (h_ * h_) * 5.0 * s * s * s;
+    return F_over_r_scale_ * s * s * s;
   }
 
   /// d²W/dr² = (α/h²)(1 − q/2)²(10q − 5).
@@ -53,7 +58,7 @@ class WendlandQuintic {
     const double q = r / h_;
     if (q >= 2.0) return 0.0;
     const double s = 1.0 - 0.5 * q;
-    return alpha_ / (h_ * h_) * s * s * (10.0 * q - 5.0);
+    return alpha_h2_ * s * s * (10.0 * q - 5.0);
   }
 
   /// HL factor f = W'' + (D − 3) W'/r: 2-D (α/h²) 7.5 q (1 − q/2)² ≥ 0; 3-D W'' (negative for q < ½).
@@ -62,7 +67,7 @@ class WendlandQuintic {
       const double q = r / h_;
       if (q >= 2.0) return 0.0;
       const double s = 1.0 - 0.5 * q;
-      return alpha_ / (h_ * h_) * 7.5 * q * s * s;
+      return hl_scale_ * q * s * s;
     } else {
       return d2W(r);
     }
@@ -71,6 +76,9 @@ class WendlandQuintic {
  private:
   double h_;
   double alpha_;
+  // The coefficients of F, F/r, W'' and the HL factor, each as its formula would form it (so the
+  // values are the same to the bit), kept here because a pair loop would divide for them per pair.
+  double alpha_h2_, F_scale_, F_over_r_scale_, hl_scale_;
 };
 
 }  // namespace isph
