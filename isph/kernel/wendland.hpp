@@ -19,7 +19,7 @@ class WendlandQuintic {
   explicit WendlandQuintic(double h)
       : h_(h),
         alpha_(dim == 2 ? 7.0 / (4.0 * M_PI * h * h) : 21.0 / (16.0 * M_PI * h * h * h)),
-        alpha_h2_(alpha_ / (h_ * h_)),
+        alpha_h2_(alpha_ / (h_ * h_)), inv_h_(1.0 / h_),
         F_scale_(alpha_ / h_ * 5.0),
         F_over_r_scale_(alpha_h2_ * 5.0),
         hl_scale_(alpha_h2_ * 7.5) {}
@@ -28,7 +28,7 @@ class WendlandQuintic {
   double support() const { return 2.0 * h_; }
 
   double W(double r) const {
-    const double q = r / h_;
+    const double q = r * inv_h_;
     if (q >= 2.0) return 0.0;
     const double s = 1.0 - 0.5 * q;
     return alpha_ * s * s * s * s * (2.0 * q + 1.0);
@@ -39,7 +39,7 @@ class WendlandQuintic {
 
   /// F = −dW/dr ≥ 0.
   double F(double r) const {
-    const double q = r / h_;
+    const double q = r * inv_h_;
     if (q >= 2.0) return 0.0;
     const double s = 1.0 - 0.5 * q;
     return F_scale_ * q * s * s * s;
@@ -47,7 +47,7 @@ class WendlandQuintic {
 
   /// F/r = −(1/r) dW/dr = (α/h²) 5 (1 − q/2)³, finite at r = 0.
   double F_over_r(double r) const {
-    const double q = r / h_;
+    const double q = r * inv_h_;
     if (q >= 2.0) return 0.0;
     const double s = 1.0 - 0.5 * q;
     return F_over_r_scale_ * s * s * s;
@@ -55,7 +55,7 @@ class WendlandQuintic {
 
   /// d²W/dr² = (α/h²)(1 − q/2)²(10q − 5).
   double d2W(double r) const {
-    const double q = r / h_;
+    const double q = r * inv_h_;
     if (q >= 2.0) return 0.0;
     const double s = 1.0 - 0.5 * q;
     return alpha_h2_ * s * s * (10.0 * q - 5.0);
@@ -64,7 +64,7 @@ class WendlandQuintic {
   /// HL factor f = W'' + (D − 3) W'/r: 2-D (α/h²) 7.5 q (1 − q/2)² ≥ 0; 3-D W'' (negative for q < ½).
   double hl_factor(double r) const {
     if constexpr (dim == 2) {
-      const double q = r / h_;
+      const double q = r * inv_h_;
       if (q >= 2.0) return 0.0;
       const double s = 1.0 - 0.5 * q;
       return hl_scale_ * q * s * s;
@@ -78,7 +78,7 @@ class WendlandQuintic {
   double alpha_;
   // The coefficients of F, F/r, W'' and the HL factor, each as its formula would form it (so the
   // values are the same to the bit), kept here because a pair loop would divide for them per pair.
-  double alpha_h2_, F_scale_, F_over_r_scale_, hl_scale_;
+  double alpha_h2_, inv_h_, F_scale_, F_over_r_scale_, hl_scale_;
 };
 
 }  // namespace isph

@@ -18,9 +18,9 @@ void velocity_divergence(const StepContext<dim> &context, const NeighbourList<di
     double div = 0.0;
     for_each_pair(i, neighbours, context.grid, p.position, kernel.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
       if (p.kind[j] == ParticleKind::fluid)
-        div += divergence_term<dim>(V[j], kernel.F(d), r, d, u[j] - u[i]);
+        div += divergence_term<dim>(V[j], kernel.F_over_r(d), r, u[j] - u[i]);
       else if (is_boundary(p.kind[j]))
-        div += divergence_term<dim>(V[j], kernel.F(d), r, d, walls.u_source[j] - u[i]);
+        div += divergence_term<dim>(V[j], kernel.F_over_r(d), r, walls.u_source[j] - u[i]);
     });
     divergence[i] = div;
   }

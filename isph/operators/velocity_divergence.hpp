@@ -12,10 +12,11 @@
 
 namespace isph {
 
-/// One pair's contribution to Σ_j V_j F_ij e_ij · (u_j − u_i); r = x_j − x_i, d = |r|.
+/// One pair's contribution to Σ_j V_j F_ij e_ij · (u_j − u_i) = Σ_j V_j (F/r)_ij r · (u_j − u_i), r = x_j − x_i
+/// (F/r is finite at r = 0, where the term vanishes with r).
 template <int dim>
-inline double divergence_term(double Vj, double F, const Vec<dim> &r, double d, const Vec<dim> &uij) {
-  return d > 0.0 ? Vj * F * r.dot(uij) / d : 0.0;
+inline double divergence_term(double Vj, double F_over_r, const Vec<dim> &r, const Vec<dim> &uij) {
+  return Vj * F_over_r * r.dot(uij);
 }
 
 /// Writes ∇·u at every fluid particle (0 elsewhere).
