@@ -11,17 +11,21 @@ void check_particles(const StepContext<dim> &context, const ParticleSet<dim> &p,
   for (std::size_t i = 0; i < p.size(); ++i) {
     const bool fluid = p.kind[i] == ParticleKind::fluid;
     if (!fluid && p.kind[i] != ParticleKind::buffer) continue;
+    const bool bad_velocity = fluid && !p.velocity[i].allFinite();
+    const bool bad_pressure = fluid && !std::isfinite(p.pressure[i]);
+    const bool outside = !p.position[i].allFinite() || !context.domain.contains(p.position[i]);
+    if (!bad_velocity && !bad_pressure && !outside) continue;
+    // The message is formed only here: a stream per particle and step cost 3 % of the step at 10^5.
     std::ostringstream s;
-    if (fluid && !p.velocity[i].allFinite())
+    if (bad_velocity)
       s << "velocity is not finite";
-    else if (fluid && !std::isfinite(p.pressure[i]))
+    else if (bad_pressure)
       s << "pressure is not finite";
-    else if (!p.position[i].allFinite() || !context.domain.contains(p.position[i])) {
+    else {
       s << (fluid ? "" : "buffer particle ") << "left the domain at (";
       for (int d = 0; d < dim; ++d) s << (d ? ", " : "") << p.position[i][d];
       s << ")";
-    } else
-      continue;
+    }
     throw StepFailure(step, time, p.id[i], s.str());
   }
 }
