@@ -14,6 +14,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra)
+# No errno from the math functions: std::sqrt in a pair loop is then one instruction instead of a
+# call kept for a negative argument (which would spill the loop's sums); the values are the same.
+add_compile_options(-fno-math-errno)
 # ASan+UBSan on our own targets: memory errors and undefined behaviour abort the test that hits
 # them (scripts/sanitize-check, issue 12). Third-party libraries stay uninstrumented.
 option(ISPH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
