@@ -5,17 +5,56 @@
 // (PpeSource::open_only: a closed body cannot change its volume).
 #include "isph/ppe/pressure_equation.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace isph {
+
+namespace {
+int omp_max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+int omp_thread() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+}  // namespace
 
 template <int dim>
 void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
   const int rows = matrix_.rows;
   std::vector<std::uint8_t> reached(anchored_);
-  std::vector<int> queue;
-  for (int r = 0; r < rows; ++r)
-    if (reached[r]) queue.push_back(r);
   // The pattern is structurally symmetric (a wall links i to f and f back to i), so following
-  // columns from the anchored rows finds everything they determine.
+  // columns from the anchored rows finds everything they determine. The threads flood from their
+  // share of the anchors; a row is claimed by one of them (an atomic mark) and followed by it, so
+  // the reached set is the same closure whatever the thread count or timing.
+  if (flood_queues_.size() < static_cast<std::size_t>(omp_max_threads())) flood_queues_.resize(omp_max_threads());
+#pragma omp parallel if (rows >= static_cast<int>(parallel_threshold))
+  {
+    std::vector<int> &own = flood_queues_[omp_thread()].rows;
+    own.clear();
+#pragma omp for schedule(static, particle_chunk)
+    for (int r = 0; r < rows; ++r)
+      if (reached[r]) own.push_back(r);
+    while (!own.empty()) {
+      const int r = own.back();
+      own.pop_back();
+      for (int k = matrix_.row_offsets[r]; k < matrix_.row_offsets[r + 1]; ++k) {
+        std::uint8_t *mark = &reached[matrix_.columns[k]];
+        if (!__atomic_load_n(mark, __ATOMIC_RELAXED) && !__atomic_exchange_n(mark, 1, __ATOMIC_RELAXED))
+          own.push_back(matrix_.columns[k]);
+      }
+    }
+  }
+  std::vector<int> queue;
   auto flood = [&] {
     while (!queue.empty()) {
       const int r = queue.back();
@@ -29,7 +68,6 @@ void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
       }
     }
   };
-  flood();
   // Remove the open-only part of the source as it was added: −V_i (ρ_0/Δt) (1 + Δt c_i) S_i.
   const double rho0 = context_.rho0, dt = v.state.dt;
   for (int r = 0; r < rows; ++r)

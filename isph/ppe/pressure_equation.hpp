@@ -66,11 +66,29 @@ class PressureEquation {
       }
       value[slot[column]] += v;
     }
-    /// Appends the row, sorted by column (a canonical row, as Eigen and hypre prefer).
+    /// Appends the row, sorted by column (a canonical row, as Eigen and hypre prefer). The columns
+    /// arrive nearly sorted (the neighbour list ascends and rows follow particle order; the
+    /// diagonal and the wall stencils' new columns come last), so an insertion sort does it in
+    /// about one pass; a row out of order in many places is sorted as before (the same result:
+    /// columns are unique).
     void finish_row() {
-      entries.resize(touched.size());
-      for (std::size_t k = 0; k < touched.size(); ++k) entries[k] = {touched[k], value[k]};
-      std::sort(entries.begin(), entries.end());
+      const std::size_t n = touched.size();
+      entries.resize(n);
+      int descents = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        entries[k] = {touched[k], value[k]};
+        descents += k > 0 && touched[k] < touched[k - 1];
+      }
+      if (descents <= 8) {
+        for (std::size_t k = 1; k < n; ++k) {
+          const std::pair<int, double> e = entries[k];
+          std::size_t m = k;
+          for (; m > 0 && entries[m - 1].first > e.first; --m) entries[m] = entries[m - 1];
+          entries[m] = e;
+        }
+      } else {
+        std::sort(entries.begin(), entries.end());
+      }
       for (const auto &[column, v] : entries) {
         columns.push_back(column);
         values.push_back(v);
@@ -99,6 +117,10 @@ class PressureEquation {
   std::vector<double> rhs_, solution_;
   std::vector<std::uint8_t> anchored_;  ///< the row sees a known pressure (directly or via a wall)
   std::vector<RowBuffer> buffers_;
+  struct alignas(64) FloodQueue {  ///< per thread, kept between steps (see RowBuffer)
+    std::vector<int> rows;
+  };
+  std::vector<FloodQueue> flood_queues_;
 };
 
 }  // namespace isph
