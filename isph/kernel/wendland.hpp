@@ -7,6 +7,7 @@
 // Every pair loop needs the same few functions of r, all polynomial in q (no pow, no division
 // by r): W, F = −dW/dr ≥ 0 (so ∇_i W_ij = F e_ij, formulation §1.1), F/r (finite at r = 0) and the
 // HL factor f = W'' + (D − 3) W'/r (formulation §6.3).
+#include <algorithm>
 #include <cmath>
 
 namespace isph {
@@ -19,18 +20,20 @@ class WendlandQuintic {
   explicit WendlandQuintic(double h)
       : h_(h),
         alpha_(dim == 2 ? 7.0 / (4.0 * M_PI * h * h) : 21.0 / (16.0 * M_PI * h * h * h)),
-        alpha_h2_(alpha_ / (h_ * h_)), inv_h_(1.0 / h_),
+        alpha_h2_(alpha_ / (h_ * h_)),
+        inv_h_(1.0 / h_),
+        support_(2.0 * h_),
         F_scale_(alpha_ / h_ * 5.0),
         F_over_r_scale_(alpha_h2_ * 5.0),
         hl_scale_(alpha_h2_ * 7.5) {}
 
   double h() const { return h_; }
-  double support() const { return 2.0 * h_; }
+  double support() const { return support_; }
 
   double W(double r) const {
+    if (r >= support_) return 0.0;
     const double q = r * inv_h_;
-    if (q >= 2.0) return 0.0;
-    const double s = 1.0 - 0.5 * q;
+    const double s = std::max(0.0, 1.0 - 0.5 * q);
     return alpha_ * s * s * s * s * (2.0 * q + 1.0);
   }
 
@@ -39,34 +42,34 @@ class WendlandQuintic {
 
   /// F = −dW/dr ≥ 0.
   double F(double r) const {
+    if (r >= support_) return 0.0;
     const double q = r * inv_h_;
-    if (q >= 2.0) return 0.0;
-    const double s = 1.0 - 0.5 * q;
+    const double s = std::max(0.0, 1.0 - 0.5 * q);
     return F_scale_ * q * s * s * s;
   }
 
   /// F/r = −(1/r) dW/dr = (α/h²) 5 (1 − q/2)³, finite at r = 0.
   double F_over_r(double r) const {
+    if (r >= support_) return 0.0;
     const double q = r * inv_h_;
-    if (q >= 2.0) return 0.0;
-    const double s = 1.0 - 0.5 * q;
+    const double s = std::max(0.0, 1.0 - 0.5 * q);
     return F_over_r_scale_ * s * s * s;
   }
 
   /// d²W/dr² = (α/h²)(1 − q/2)²(10q − 5).
   double d2W(double r) const {
+    if (r >= support_) return 0.0;
     const double q = r * inv_h_;
-    if (q >= 2.0) return 0.0;
-    const double s = 1.0 - 0.5 * q;
+    const double s = std::max(0.0, 1.0 - 0.5 * q);
     return alpha_h2_ * s * s * (10.0 * q - 5.0);
   }
 
   /// HL factor f = W'' + (D − 3) W'/r: 2-D (α/h²) 7.5 q (1 − q/2)² ≥ 0; 3-D W'' (negative for q < ½).
   double hl_factor(double r) const {
     if constexpr (dim == 2) {
+      if (r >= support_) return 0.0;
       const double q = r * inv_h_;
-      if (q >= 2.0) return 0.0;
-      const double s = 1.0 - 0.5 * q;
+      const double s = std::max(0.0, 1.0 - 0.5 * q);
       return hl_scale_ * q * s * s;
     } else {
       return d2W(r);
@@ -76,9 +79,11 @@ class WendlandQuintic {
  private:
   double h_;
   double alpha_;
-  // The coefficients of F, F/r, W'' and the HL factor, each as its formula would form it (so the
-  // values are the same to the bit), kept here because a pair loop would divide for them per pair.
-  double alpha_h2_, inv_h_, F_scale_, F_over_r_scale_, hl_scale_;
+  // The coefficients of F, F/r, W'' and the HL factor, each as its formula would form it, and 1/h:
+  // a pair loop would otherwise divide for them per pair. With q = r (1/h) rounded, the support is
+  // tested on r itself and s clamped at 0, so every function is exactly 0 from r = 2h on and W,
+  // F ≥ 0 whatever the rounding of q.
+  double alpha_h2_, inv_h_, support_, F_scale_, F_over_r_scale_, hl_scale_;
 };
 
 }  // namespace isph

@@ -1,6 +1,7 @@
 // The quintic Wendland kernel (formulation §6) and the lattice sums of formulation §6.4.
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -63,6 +64,22 @@ TEST(WendlandKernel, VanishesWithItsDerivativesAtTheSupport) {
   EXPECT_EQ(k.d2W(1.0), 0.0);
   EXPECT_EQ(k.W(1.2), 0.0);
   EXPECT_GT(k.W(0.999), 0.0);
+}
+
+// q is formed as r · (1/h), rounded: for h = 0.013 and 0.021, 2h · RN(1/h) is 2 − 2⁻⁵², which must
+// not leave a non-zero kernel at the support, nor a negative one just inside it.
+TEST(WendlandKernel, IsExactlyZeroAtTheSupportWhateverTheRoundingOfQ) {
+  for (const double h : {0.013, 0.021, 0.026, 0.0173, 0.5}) {
+    const WendlandQuintic<2> k(h);
+    const double support = k.support(), inside = std::nextafter(support, 0.0);
+    EXPECT_EQ(k.W(support), 0.0) << h;
+    EXPECT_EQ(k.F(support), 0.0) << h;
+    EXPECT_EQ(k.F_over_r(support), 0.0) << h;
+    EXPECT_EQ(k.hl_factor(support), 0.0) << h;
+    EXPECT_GE(k.W(inside), 0.0) << h;
+    EXPECT_GE(k.F(inside), 0.0) << h;
+    EXPECT_GE(k.F_over_r(inside), 0.0) << h;
+  }
 }
 
 TEST(WendlandKernel, HlFactorSigns) {
