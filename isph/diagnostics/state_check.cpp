@@ -15,7 +15,7 @@ void check_particles(const StepContext<dim> &context, const ParticleSet<dim> &p,
     const bool bad_pressure = fluid && !std::isfinite(p.pressure[i]);
     const bool outside = !p.position[i].allFinite() || !context.domain.contains(p.position[i]);
     if (!bad_velocity && !bad_pressure && !outside) continue;
-    // The message is formed only here: a stream per particle and step cost 3 % of the step at 10^5.
+    // The message only for a failing particle: a std::ostringstream per particle is costly (locale set-up).
     std::ostringstream s;
     if (bad_velocity)
       s << "velocity is not finite";

@@ -11,22 +11,6 @@
 
 namespace isph {
 
-namespace {
-int omp_max_threads() {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
-}
-int omp_thread() {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
-}  // namespace
 
 template <int dim>
 void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
@@ -36,11 +20,19 @@ void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
   // columns from the anchored rows finds everything they determine. The threads flood from their
   // share of the anchors; a row is claimed by one of them (an atomic mark) and followed by it, so
   // the reached set is the same closure whatever the thread count or timing.
-  if (flood_queues_.size() < static_cast<std::size_t>(omp_max_threads())) flood_queues_.resize(omp_max_threads());
+  if (flood_queues_.empty()) flood_queues_.resize(1);
 #pragma omp parallel if (rows >= static_cast<int>(parallel_threshold))
   {
-    std::vector<int> &own = flood_queues_[omp_thread()].rows;
+    int thread = 0;
+#ifdef _OPENMP
+#pragma omp single
+    if (flood_queues_.size() < static_cast<std::size_t>(omp_get_num_threads())) flood_queues_.resize(omp_get_num_threads());
+    thread = omp_get_thread_num();
+#endif
+    std::vector<int> &own = flood_queues_[thread].rows;
     own.clear();
+    // Seeds read `reached` plainly: the loop's closing barrier (no nowait) keeps them ahead of the
+    // atomic marks below.
 #pragma omp for schedule(static, particle_chunk)
     for (int r = 0; r < rows; ++r)
       if (reached[r]) own.push_back(r);

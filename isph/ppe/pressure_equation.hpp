@@ -69,8 +69,9 @@ class PressureEquation {
     /// Appends the row, sorted by column (a canonical row, as Eigen and hypre prefer). The columns
     /// arrive nearly sorted (the neighbour list ascends and rows follow particle order; the
     /// diagonal and the wall stencils' new columns come last), so an insertion sort does it in
-    /// about one pass; a row out of order in many places is sorted as before (the same result:
+    /// about one pass; a row with more adjacent descents goes to std::sort (the same result:
     /// columns are unique).
+    static constexpr int max_descents_for_insertion = 8;
     void finish_row() {
       const std::size_t n = touched.size();
       entries.resize(n);
@@ -79,7 +80,7 @@ class PressureEquation {
         entries[k] = {touched[k], value[k]};
         descents += k > 0 && touched[k] < touched[k - 1];
       }
-      if (descents <= 8) {
+      if (descents <= max_descents_for_insertion) {
         for (std::size_t k = 1; k < n; ++k) {
           const std::pair<int, double> e = entries[k];
           std::size_t m = k;
