@@ -32,8 +32,7 @@ class WendlandQuintic {
 
   double W(double r) const {
     if (r >= support_) return 0.0;
-    const double q = r * inv_h_;
-    const double s = std::max(0.0, 1.0 - 0.5 * q);
+    const auto [q, s] = q_and_s(r);
     return alpha_ * s * s * s * s * (2.0 * q + 1.0);
   }
 
@@ -43,24 +42,21 @@ class WendlandQuintic {
   /// F = −dW/dr ≥ 0.
   double F(double r) const {
     if (r >= support_) return 0.0;
-    const double q = r * inv_h_;
-    const double s = std::max(0.0, 1.0 - 0.5 * q);
+    const auto [q, s] = q_and_s(r);
     return F_scale_ * q * s * s * s;
   }
 
   /// F/r = −(1/r) dW/dr = (α/h²) 5 (1 − q/2)³, finite at r = 0.
   double F_over_r(double r) const {
     if (r >= support_) return 0.0;
-    const double q = r * inv_h_;
-    const double s = std::max(0.0, 1.0 - 0.5 * q);
+    const auto [q, s] = q_and_s(r);
     return F_over_r_scale_ * s * s * s;
   }
 
   /// d²W/dr² = (α/h²)(1 − q/2)²(10q − 5).
   double d2W(double r) const {
     if (r >= support_) return 0.0;
-    const double q = r * inv_h_;
-    const double s = std::max(0.0, 1.0 - 0.5 * q);
+    const auto [q, s] = q_and_s(r);
     return alpha_h2_ * s * s * (10.0 * q - 5.0);
   }
 
@@ -68,8 +64,7 @@ class WendlandQuintic {
   double hl_factor(double r) const {
     if constexpr (dim == 2) {
       if (r >= support_) return 0.0;
-      const double q = r * inv_h_;
-      const double s = std::max(0.0, 1.0 - 0.5 * q);
+      const auto [q, s] = q_and_s(r);
       return hl_scale_ * q * s * s;
     } else {
       return d2W(r);
@@ -77,12 +72,20 @@ class WendlandQuintic {
   }
 
  private:
+  struct Scaled {
+    double q, s;  ///< q = r/h and 1 − q/2 (≥ 0)
+  };
+  /// For r < 2h. q is r (1/h), rounded, so it can exceed 2 by an ulp: s is clamped at 0.
+  Scaled q_and_s(double r) const {
+    const double q = r * inv_h_;
+    return {q, std::max(0.0, 1.0 - 0.5 * q)};
+  }
+
   double h_;
   double alpha_;
   // The coefficients of F, F/r, W'' and the HL factor, each as its formula would form it, and 1/h:
-  // a pair loop would otherwise divide for them per pair. With q = r (1/h) rounded, the support is
-  // tested on r itself and s clamped at 0, so every function is exactly 0 from r = 2h on and W,
-  // F ≥ 0 whatever the rounding of q.
+  // a pair loop would otherwise divide for them per pair. The support is tested on r itself, so
+  // every function is exactly 0 from r = 2h on whatever the rounding of q.
   double alpha_h2_, inv_h_, support_, F_scale_, F_over_r_scale_, hl_scale_;
 };
 

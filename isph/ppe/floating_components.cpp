@@ -11,7 +11,6 @@
 
 namespace isph {
 
-
 template <int dim>
 void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
   const int rows = matrix_.rows;
@@ -19,7 +18,19 @@ void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
   // The pattern is structurally symmetric (a wall links i to f and f back to i), so following
   // columns from the anchored rows finds everything they determine. The threads flood from their
   // share of the anchors; a row is claimed by one of them (an atomic mark) and followed by it, so
-  // the reached set is the same closure whatever the thread count or timing.
+  // the reached set is the same closure whatever the thread count or timing. The pinning below
+  // floods from each unreached row with the same routine, on one thread.
+  auto flood = [&](std::vector<int> &queue) {
+    while (!queue.empty()) {
+      const int r = queue.back();
+      queue.pop_back();
+      for (int k = matrix_.row_offsets[r]; k < matrix_.row_offsets[r + 1]; ++k) {
+        std::uint8_t *mark = &reached[matrix_.columns[k]];
+        if (!__atomic_load_n(mark, __ATOMIC_RELAXED) && !__atomic_exchange_n(mark, 1, __ATOMIC_RELAXED))
+          queue.push_back(matrix_.columns[k]);
+      }
+    }
+  };
   if (flood_queues_.empty()) flood_queues_.resize(1);
 #pragma omp parallel if (rows >= static_cast<int>(parallel_threshold))
   {
@@ -32,34 +43,13 @@ void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
     std::vector<int> &own = flood_queues_[thread].rows;
     own.clear();
     // Seeds read `reached` plainly: the loop's closing barrier (no nowait) keeps them ahead of the
-    // atomic marks below.
+    // atomic marks of the flood.
 #pragma omp for schedule(static, particle_chunk)
     for (int r = 0; r < rows; ++r)
       if (reached[r]) own.push_back(r);
-    while (!own.empty()) {
-      const int r = own.back();
-      own.pop_back();
-      for (int k = matrix_.row_offsets[r]; k < matrix_.row_offsets[r + 1]; ++k) {
-        std::uint8_t *mark = &reached[matrix_.columns[k]];
-        if (!__atomic_load_n(mark, __ATOMIC_RELAXED) && !__atomic_exchange_n(mark, 1, __ATOMIC_RELAXED))
-          own.push_back(matrix_.columns[k]);
-      }
-    }
+    flood(own);
   }
-  std::vector<int> queue;
-  auto flood = [&] {
-    while (!queue.empty()) {
-      const int r = queue.back();
-      queue.pop_back();
-      for (int k = matrix_.row_offsets[r]; k < matrix_.row_offsets[r + 1]; ++k) {
-        const int c = matrix_.columns[k];
-        if (!reached[c]) {
-          reached[c] = 1;
-          queue.push_back(c);
-        }
-      }
-    }
-  };
+  std::vector<int> &queue = flood_queues_[0].rows;  // empty: the region emptied every queue
   // Remove the open-only part of the source as it was added: −V_i (ρ_0/Δt) (1 + Δt c_i) S_i.
   const double rho0 = context_.rho0, dt = v.state.dt;
   for (int r = 0; r < rows; ++r)
@@ -75,7 +65,7 @@ void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
     solution_[r] = 0.0;
     reached[r] = 1;
     queue.push_back(r);
-    flood();
+    flood(queue);
   }
 }
 
