@@ -5,6 +5,8 @@
 #include "isph/boundaries/wall_extrapolation.hpp"
 #include "isph/boundaries/wall_mirror.hpp"
 #include "isph/neighbours/pair_loop.hpp"
+#include "isph/operators/velocity_divergence.hpp"
+#include "isph/projection/predictor.hpp"
 
 namespace isph {
 
@@ -16,27 +18,35 @@ inline Tensor<dim> gc_term(double Vj, double F_over_r, const Vec<dim> &r) {
   return (Vj * F_over_r) * r * r.transpose();
 }
 
-}  // namespace
-
-template <int dim>
-void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
-                         const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
-                         KernelSums<dim> &sums) {
+template <int dim, bool with_divergence, bool with_viscous>
+void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &neighbours, const ParticleSet<dim> &p,
+                     const GradientCorrection<dim> &gradient_correction, KernelSums<dim> &sums,
+                     const StateVelocity<dim> *velocity) {
   const std::size_t n = p.size();
   const auto &x = p.position;
   const auto &V = p.volume;
   const auto &kernel = context.kernel;
+  const auto &phi = p.volume_fraction;
+  const std::vector<Vec<dim>> *u = velocity ? &velocity->u : nullptr;
+  const WallState<dim> *walls = velocity ? &velocity->walls : nullptr;
+  const bool weighted = velocity && velocity->phi_weighted;
   sums.shepard.assign(n, 0.0);
   sums.correction.assign(n, Tensor<dim>::Identity());
   sums.lambda_min.assign(n, 1.0);
   sums.normal.assign(n, Vec<dim>::Zero());
   sums.neighbour_count.assign(n, 0);
+  if constexpr (with_divergence) sums.divergence.assign(n, 0.0);
+  else sums.divergence.clear();
+  if constexpr (with_viscous) sums.viscous.assign(n, Vec<dim>::Zero());
+  else sums.viscous.clear();
 #pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     double gamma = V[i] * kernel.W(0.0);
     Tensor<dim> B = Tensor<dim>::Zero();
     Vec<dim> inward = Vec<dim>::Zero();
+    double div = 0.0;
+    Vec<dim> viscous = Vec<dim>::Zero();
     int count = 0;
     double nearest_wall = std::numeric_limits<double>::infinity();
     std::uint32_t wall = 0;
@@ -45,10 +55,19 @@ void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<di
       ++count;
       gamma += V[j] * kernel.W(d);
       B += gc_term<dim>(V[j], kernel.F_over_r(d), r);
-      if (p.kind[j] == ParticleKind::fluid)
+      if (p.kind[j] == ParticleKind::fluid) {
         inward += V[j] * kernel.F_over_r(d) * r;
-      else if (is_boundary(p.kind[j]) && d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0)
-        nearest_wall = d, wall = j;
+        if constexpr (with_divergence) div += divergence_term<dim>(V[j], kernel.F_over_r(d), r, (*u)[j] - (*u)[i]);
+        if constexpr (with_viscous) {
+          const double mean_phi = weighted ? 0.5 * (phi[i] + phi[j]) / phi[i] : 1.0;
+          viscous += viscous_term<dim>(V[j], mean_phi, kernel.F_over_r(d), (*u)[j] - (*u)[i]);
+        }
+      } else if (is_boundary(p.kind[j])) {
+        if (d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0) nearest_wall = d, wall = j;
+        if constexpr (with_divergence)
+          div += divergence_term<dim>(V[j], kernel.F_over_r(d), r, walls->u_source[j] - (*u)[i]);
+        if constexpr (with_viscous) viscous += viscous_term<dim>(V[j], 1.0, kernel.F_over_r(d), walls->u_ghost[j] - (*u)[i]);
+      }
     });
     if (std::isfinite(nearest_wall)) add_mirror_images(context, neighbours, p, i, wall, inward);
     sums.shepard[i] = gamma;
@@ -57,7 +76,23 @@ void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<di
     sums.correction[i] = gradient_correction(B, sums.lambda_min[i]);
     const double norm = inward.norm();
     sums.normal[i] = norm > 0.0 ? Vec<dim>(-inward / norm) : Vec<dim>::Zero();
+    if constexpr (with_divergence) sums.divergence[i] = div;
+    if constexpr (with_viscous) sums.viscous[i] = viscous;
   }
+}
+
+}  // namespace
+
+template <int dim>
+void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
+                         const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
+                         KernelSums<dim> &sums, const StateVelocity<dim> *velocity) {
+  if (!velocity)
+    kernel_sum_pass<dim, false, false>(context, neighbours, p, gradient_correction, sums, nullptr);
+  else if (velocity->viscous)
+    kernel_sum_pass<dim, true, true>(context, neighbours, p, gradient_correction, sums, velocity);
+  else
+    kernel_sum_pass<dim, true, false>(context, neighbours, p, gradient_correction, sums, velocity);
 }
 
 template <int dim>
@@ -69,7 +104,7 @@ void density_deviation(const KernelSums<dim> &sums, const ParticleSet<dim> &p, c
 }
 
 template void compute_kernel_sums(const StepContext<2> &, const NeighbourList<2> &, const ParticleSet<2> &,
-                                  const GradientCorrection<2> &, KernelSums<2> &);
+                                  const GradientCorrection<2> &, KernelSums<2> &, const StateVelocity<2> *);
 template void density_deviation(const KernelSums<2> &, const ParticleSet<2> &, const LatticeTable &,
                                 std::vector<double> &);
 

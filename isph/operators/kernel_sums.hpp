@@ -5,10 +5,15 @@
 // gradient correction L_i the GC scheme makes of it, the outward surface normal −Σ V F e/|·| (walls
 // as mirrors, boundaries/wall_mirror.hpp) and the number of neighbours within the support.
 // λ_min(B_i) is also the free-surface indicator (formulation §12.3): computed once per state.
+// The same pass forms the velocity divergence of the state's velocity (operators/
+// velocity_divergence.hpp: the HS source at state *, the ECS input at state k) and, at state k, the
+// predictor's viscous sum (projection/predictor.hpp), which read the same pairs and the same F_ij:
+// one traversal of the lists instead of three, the same sums bit for bit.
 #include <vector>
 
 #include "isph/kernel/lattice_table.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
+#include "isph/boundaries/wall_extrapolation.hpp"
 #include "isph/operators/gradient_correction.hpp"
 #include "isph/operators/tensor.hpp"
 #include "isph/particles/particle_set.hpp"
@@ -28,12 +33,26 @@ struct KernelSums {
   std::vector<double> lambda_min;          ///< λ_min(B_i)
   std::vector<int> neighbour_count;        ///< non-skeleton neighbours within the support
   std::vector<Vec<dim>> normal;            ///< outward unit normal (0 where undefined)
+  std::vector<double> divergence;          ///< ∇·u of the velocity given, as velocity_divergence (empty if none)
+  std::vector<Vec<dim>> viscous;           ///< the predictor's viscous sum of it (empty unless asked)
 };
 
+/// The velocity the pass also differentiates: the fluid's, the walls' as the HS source and the
+/// viscous term see them (WallState::u_source, u_ghost).
+template <int dim>
+struct StateVelocity {
+  const std::vector<Vec<dim>> &u;
+  const WallState<dim> &walls;
+  bool viscous = false;        ///< also the predictor's viscous sum (state k: the walls have ghosts)
+  bool phi_weighted = false;   ///< its φ-weighted form (isph.phi_weighted_viscosity)
+};
+
+/// With a velocity, also its divergence (equal to velocity_divergence's to the bit) and, if asked,
+/// its viscous sum (equal to the predictor's own loop's).
 template <int dim>
 void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
                          const ParticleSet<dim> &particles, const GradientCorrection<dim> &correction,
-                         KernelSums<dim> &sums);
+                         KernelSums<dim> &sums, const StateVelocity<dim> *velocity = nullptr);
 
 /// The relative density deviation ε_i = Γ_i/Γ_lat(φ_i) − 1 of every fluid particle (0 elsewhere;
 /// formulation §8.4).

@@ -91,7 +91,7 @@ StepReport IsphSolver<dim>::advance() {
     evaluate_state(particles_.velocity, particles_.velocity, true, report);
     density_deviation(s.sums, particles_, context_.lattice, s.deviation_k);
     schemes_.for_all([&](Scheme<dim> &scheme) { scheme.at_state_k(v); });
-    predict(context_, neighbours_.all(), s.porous, s.walls, s.dt, particles_, s.prediction);  // 4. predictor
+    predict(context_, s.sums.viscous, s.porous, s.dt, particles_, s.prediction);  // 4. predictor
   }
   update_neighbours(Resort::no, report);  // 5. state *: neighbours at r*, ...
   {
@@ -159,7 +159,9 @@ void IsphSolver<dim>::evaluate_porous(const std::vector<Vec<dim>> &u_kinematic) 
     evaluate_porous_state(context_, neighbours_.skeleton(), u_kinematic, particles_, state_.porous);
 }
 
-/// The porous state, the wall extrapolation and the kernel sums of the current positions.
+/// The porous state, the wall extrapolation and the kernel sums of the current positions, with the
+/// divergence of u_source (the ECS input at state k, the HS source at state *) and, at state k
+/// (`with_ghosts`), the predictor's viscous sum.
 template <int dim>
 void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic,
                                      bool with_ghosts, StepReport &report) {
@@ -168,7 +170,8 @@ void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, cons
     evaluate_porous(u_kinematic);
   }
   extrapolate_to_walls(context_, neighbours_.all(), particles_, u_source, u_kinematic, with_ghosts, state_.walls);
-  compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums);
+  const StateVelocity<dim> velocity{u_source, state_.walls, with_ghosts, context_.settings.phi_weighted_viscosity};
+  compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums, &velocity);
 }
 
 template <int dim>

@@ -21,10 +21,18 @@ struct Prediction {
   std::vector<Vec<dim>> drag_acceleration;  ///< a_drag = −c u^k (0 where there is no drag) [m/s²]
 };
 
-/// Writes `prediction` (and its drag acceleration to ParticleSet::resistance, for output) and moves
-/// fluid and buffer particles to r*.
+/// One pair's share of the viscous sum Σ_j V_j 2 φ̄_ij (F/r)_ij (u_j − u_i), with φ̄_ij = (φ_i + φ_j)/(2 φ_i)
+/// in the φ-weighted form between fluid particles and 1 otherwise (walls show their ghost velocity).
+/// The kernel-sum pass of state k forms the sum (operators/kernel_sums.hpp).
 template <int dim>
-void predict(const StepContext<dim> &context, const NeighbourList<dim> &neighbours, const PorousRates &rates,
-             const WallState<dim> &walls, double dt, ParticleSet<dim> &particles, Prediction<dim> &prediction);
+inline Vec<dim> viscous_term(double Vj, double mean_phi, double F_over_r, const Vec<dim> &uij) {
+  return (Vj * 2.0 * mean_phi * F_over_r) * uij;
+}
+
+/// Writes `prediction` (and its drag acceleration to ParticleSet::resistance, for output) and moves
+/// fluid and buffer particles to r*; `viscous` is the viscous sum of u^k (KernelSums::viscous).
+template <int dim>
+void predict(const StepContext<dim> &context, const std::vector<Vec<dim>> &viscous, const PorousRates &rates,
+             double dt, ParticleSet<dim> &particles, Prediction<dim> &prediction);
 
 }  // namespace isph

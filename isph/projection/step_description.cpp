@@ -51,7 +51,8 @@ std::vector<StageDescription> describe_step(const Case &c) {
                 "J. Comput. Phys. 231:7057 (option B, V-weighted)",
                 "wall as a mirror of the fluid for the surface normal [derived]"}});
   auto gc = methods_of(c, SchemeRole::gradient_correction, "no gradient correction (L = I)");
-  gc.insert(gc.begin(), "Shepard sum Γ_i, matrix B_i and λ_min(B_i) (formulation §9.4, §12.3)");
+  gc.insert(gc.begin(), "Shepard sum Γ_i, matrix B_i and λ_min(B_i) (formulation §9.4, §12.3), in the same pass over "
+                        "the pairs as the velocity divergence (HS, ECS) and, at state k, the predictor's viscous sum");
   d.push_back({"kernel sums and GC", "formulation §9.4", gc});
   auto predictor = std::vector<std::string>{
       std::string(s.phi_weighted_viscosity ? "viscous term (ν/φ)∇·(φ∇u) (formulation §10.2)"

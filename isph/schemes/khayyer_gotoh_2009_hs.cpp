@@ -6,7 +6,6 @@
 //
 // rather than a density difference. Without it the step uses the density-invariance source of
 // Shao & Lo (2003), −(Γ*_i/Γ_lat − 1)/Δt (ppe/ppe_source.cpp).
-#include "isph/operators/velocity_divergence.hpp"
 #include "isph/schemes/registry.hpp"
 
 namespace isph {
@@ -19,7 +18,7 @@ class KhayyerGotoh2009Hs final : public Scheme<dim> {
   KhayyerGotoh2009Hs(const SchemeSettings &, const StepContext<dim> &) {}
 
   void estimate_divergence(const StepView<dim> &v, std::vector<double> &divergence) const override {
-    velocity_divergence(v.context, v.neighbours.all(), v.particles, v.state.walls, v.state.prediction.u_star, divergence);
+    divergence = v.state.sums.divergence;  // ∇·u*, formed with the kernel sums of state *
   }
 };
 

@@ -9,7 +9,6 @@
 // rest. Sign: a compressed particle (ε > 0) moving apart more slowly gets S < 0, i.e. repulsion.
 #include <cmath>
 
-#include "isph/operators/velocity_divergence.hpp"
 #include "isph/schemes/registry.hpp"
 
 namespace isph {
@@ -22,7 +21,7 @@ class KhayyerGotoh2011Ecs final : public Scheme<dim> {
   KhayyerGotoh2011Ecs(const SchemeSettings &, const StepContext<dim> &) {}
 
   void at_state_k(const StepView<dim> &v) override {
-    velocity_divergence(v.context, v.neighbours.all(), v.particles, v.state.walls, v.particles.velocity, divergence_k_);
+    divergence_k_ = v.state.sums.divergence;  // ∇·u^k, formed with the kernel sums of state k
   }
 
   void add_source(const StepView<dim> &v, PpeSource &source) const override {
