@@ -2,11 +2,10 @@
 
 #include <limits>
 
-#include "isph/boundaries/wall_extrapolation.hpp"
 #include "isph/boundaries/wall_mirror.hpp"
 #include "isph/neighbours/pair_loop.hpp"
 #include "isph/operators/velocity_divergence.hpp"
-#include "isph/projection/predictor.hpp"
+#include "isph/operators/viscous_term.hpp"
 
 namespace isph {
 
@@ -29,7 +28,7 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
   const auto &phi = p.volume_fraction;
   const std::vector<Vec<dim>> *u = velocity ? &velocity->u : nullptr;
   const WallState<dim> *walls = velocity ? &velocity->walls : nullptr;
-  const bool weighted = velocity && velocity->phi_weighted;
+  const bool weighted = with_viscous && velocity->phi_weighted;
   sums.shepard.assign(n, 0.0);
   sums.correction.assign(n, Tensor<dim>::Identity());
   sums.lambda_min.assign(n, 1.0);
@@ -66,7 +65,8 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
         if (d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0) nearest_wall = d, wall = j;
         if constexpr (with_divergence)
           div += divergence_term<dim>(V[j], kernel.F_over_r(d), r, walls->u_source[j] - (*u)[i]);
-        if constexpr (with_viscous) viscous += viscous_term<dim>(V[j], 1.0, kernel.F_over_r(d), walls->u_ghost[j] - (*u)[i]);
+        if constexpr (with_viscous)
+          viscous += viscous_term<dim>(V[j], 1.0, kernel.F_over_r(d), walls->u_ghost[j] - (*u)[i]);
       }
     });
     if (std::isfinite(nearest_wall)) add_mirror_images(context, neighbours, p, i, wall, inward);
@@ -87,12 +87,15 @@ template <int dim>
 void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
                          const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
                          KernelSums<dim> &sums, const StateVelocity<dim> *velocity) {
-  if (!velocity)
-    kernel_sum_pass<dim, false, false>(context, neighbours, p, gradient_correction, sums, nullptr);
-  else if (velocity->viscous)
+  const bool divergence = velocity && velocity->with_divergence, viscous = velocity && velocity->with_viscous;
+  if (divergence && viscous)
     kernel_sum_pass<dim, true, true>(context, neighbours, p, gradient_correction, sums, velocity);
-  else
+  else if (divergence)
     kernel_sum_pass<dim, true, false>(context, neighbours, p, gradient_correction, sums, velocity);
+  else if (viscous)
+    kernel_sum_pass<dim, false, true>(context, neighbours, p, gradient_correction, sums, velocity);
+  else
+    kernel_sum_pass<dim, false, false>(context, neighbours, p, gradient_correction, sums, nullptr);
 }
 
 template <int dim>

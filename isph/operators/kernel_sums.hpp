@@ -7,13 +7,13 @@
 // λ_min(B_i) is also the free-surface indicator (formulation §12.3): computed once per state.
 // The same pass forms the velocity divergence of the state's velocity (operators/
 // velocity_divergence.hpp: the HS source at state *, the ECS input at state k) and, at state k, the
-// predictor's viscous sum (projection/predictor.hpp), which read the same pairs and the same F_ij:
+// predictor's viscous sum (operators/viscous_term.hpp), which read the same pairs and the same F_ij:
 // one traversal of the lists instead of three, the same sums bit for bit.
 #include <vector>
 
+#include "isph/boundaries/wall_extrapolation.hpp"
 #include "isph/kernel/lattice_table.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
-#include "isph/boundaries/wall_extrapolation.hpp"
 #include "isph/operators/gradient_correction.hpp"
 #include "isph/operators/tensor.hpp"
 #include "isph/particles/particle_set.hpp"
@@ -33,18 +33,19 @@ struct KernelSums {
   std::vector<double> lambda_min;          ///< λ_min(B_i)
   std::vector<int> neighbour_count;        ///< non-skeleton neighbours within the support
   std::vector<Vec<dim>> normal;            ///< outward unit normal (0 where undefined)
-  std::vector<double> divergence;          ///< ∇·u of the velocity given, as velocity_divergence (empty if none)
+  std::vector<double> divergence;          ///< ∇·u of the velocity given, as velocity_divergence (empty unless asked)
   std::vector<Vec<dim>> viscous;           ///< the predictor's viscous sum of it (empty unless asked)
 };
 
 /// The velocity the pass also differentiates: the fluid's, the walls' as the HS source and the
-/// viscous term see them (WallState::u_source, u_ghost).
+/// viscous term see them (WallState::u_source, u_ghost), and what it forms of it.
 template <int dim>
 struct StateVelocity {
   const std::vector<Vec<dim>> &u;
   const WallState<dim> &walls;
-  bool viscous = false;        ///< also the predictor's viscous sum (state k: the walls have ghosts)
-  bool phi_weighted = false;   ///< its φ-weighted form (isph.phi_weighted_viscosity)
+  bool with_divergence = false;  ///< ∇·u (when an active scheme reads it at this state)
+  bool with_viscous = false;     ///< the predictor's viscous sum (state k: the walls have ghosts)
+  bool phi_weighted = false;     ///< its φ-weighted form (isph.phi_weighted_viscosity)
 };
 
 /// With a velocity, also its divergence (equal to velocity_divergence's to the bit) and, if asked,

@@ -5,7 +5,8 @@
 //     ∇·u_i ≈ −(1/ρ_0) ⟨Dρ/Dt⟩_i = Σ_j V_j F_ij e_ij · (u_j − u_i),
 //
 // boundary particles contributing with the velocity they show the HS source (WallState::u_source).
-// The PPE source (with HS on), the ECS input (∇·u)^k and the post-projection error all use it.
+// The post-projection error uses it; the PPE source (with HS on) and the ECS input (∇·u)^k get the
+// same sum from the kernel-sum pass (operators/kernel_sums.hpp), which forms it with the sums.
 #include <vector>
 
 #include "isph/boundaries/wall_extrapolation.hpp"

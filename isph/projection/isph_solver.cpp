@@ -170,7 +170,9 @@ void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, cons
     evaluate_porous(u_kinematic);
   }
   extrapolate_to_walls(context_, neighbours_.all(), particles_, u_source, u_kinematic, with_ghosts, state_.walls);
-  const StateVelocity<dim> velocity{u_source, state_.walls, with_ghosts, context_.settings.phi_weighted_viscosity};
+  const PositionState state = with_ghosts ? PositionState::k : PositionState::star;
+  const StateVelocity<dim> velocity{u_source, state_.walls, schemes_.read_divergence(state), with_ghosts,
+                                    context_.settings.phi_weighted_viscosity};
   compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums, &velocity);
 }
 

@@ -1,5 +1,7 @@
 #include "isph/projection/predictor.hpp"
 
+#include <stdexcept>
+
 #include "isph/porous/drag.hpp"
 
 namespace isph {
@@ -8,6 +10,7 @@ template <int dim>
 void predict(const StepContext<dim> &context, const std::vector<Vec<dim>> &viscous, const PorousRates &rates,
              double dt, ParticleSet<dim> &p, Prediction<dim> &prediction) {
   const std::size_t n = p.size();
+  if (viscous.size() != n) throw std::logic_error("predict: the viscous sum of state k is missing");
   auto &x = p.position;
   const auto &u = p.velocity;
   const double viscous_factor = 2.0 / context.clear_water.morris_x2;

@@ -4,10 +4,10 @@
 // (ν/φ_i) Σ_j V_j (φ_i + φ_j)(F/r) u_ij, or with `viscous_form: plain` ν Σ_j V_j (2F/r) u_ij (Morris),
 // calibrated on the clear-water lattice like C_HL: at h/d = 1.2 the raw form gives 1.928 for
 // ∇²x² = 2 (formulation §6.4), a 3.6 % low viscosity that the Poiseuille start-up shows [derived].
-// Walls show their ghost velocity (boundaries/wall_extrapolation.hpp).
+// Walls show their ghost velocity (boundaries/wall_extrapolation.hpp). The viscous sum itself is
+// formed by the kernel-sum pass of state k (operators/viscous_term.hpp).
 #include <vector>
 
-#include "isph/boundaries/wall_extrapolation.hpp"
 #include "isph/porous/porous_state.hpp"
 
 namespace isph {
@@ -20,14 +20,6 @@ struct Prediction {
   std::vector<double> drag_factor;   ///< 1 + Δt c of each particle (1 where there is no drag)
   std::vector<Vec<dim>> drag_acceleration;  ///< a_drag = −c u^k (0 where there is no drag) [m/s²]
 };
-
-/// One pair's share of the viscous sum Σ_j V_j 2 φ̄_ij (F/r)_ij (u_j − u_i), with φ̄_ij = (φ_i + φ_j)/(2 φ_i)
-/// in the φ-weighted form between fluid particles and 1 otherwise (walls show their ghost velocity).
-/// The kernel-sum pass of state k forms the sum (operators/kernel_sums.hpp).
-template <int dim>
-inline Vec<dim> viscous_term(double Vj, double mean_phi, double F_over_r, const Vec<dim> &uij) {
-  return (Vj * 2.0 * mean_phi * F_over_r) * uij;
-}
 
 /// Writes `prediction` (and its drag acceleration to ParticleSet::resistance, for output) and moves
 /// fluid and buffer particles to r*; `viscous` is the viscous sum of u^k (KernelSums::viscous).

@@ -6,6 +6,8 @@
 //
 // rather than a density difference. Without it the step uses the density-invariance source of
 // Shao & Lo (2003), −(Γ*_i/Γ_lat − 1)/Δt (ppe/ppe_source.cpp).
+#include <stdexcept>
+
 #include "isph/schemes/registry.hpp"
 
 namespace isph {
@@ -17,7 +19,11 @@ class KhayyerGotoh2009Hs final : public Scheme<dim> {
  public:
   KhayyerGotoh2009Hs(const SchemeSettings &, const StepContext<dim> &) {}
 
+  bool reads_divergence(PositionState state) const override { return state == PositionState::star; }
+
   void estimate_divergence(const StepView<dim> &v, std::vector<double> &divergence) const override {
+    if (v.state.sums.divergence.size() != v.particles.size())
+      throw std::logic_error("HS: the kernel sums of state * carry no divergence");
     divergence = v.state.sums.divergence;  // ∇·u*, formed with the kernel sums of state *
   }
 };

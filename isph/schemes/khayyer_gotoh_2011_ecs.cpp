@@ -8,6 +8,7 @@
 // The coefficients are dynamic: S vanishes where the particles are at the reference spacing or at
 // rest. Sign: a compressed particle (ε > 0) moving apart more slowly gets S < 0, i.e. repulsion.
 #include <cmath>
+#include <stdexcept>
 
 #include "isph/schemes/registry.hpp"
 
@@ -20,7 +21,11 @@ class KhayyerGotoh2011Ecs final : public Scheme<dim> {
  public:
   KhayyerGotoh2011Ecs(const SchemeSettings &, const StepContext<dim> &) {}
 
+  bool reads_divergence(PositionState state) const override { return state == PositionState::k; }
+
   void at_state_k(const StepView<dim> &v) override {
+    if (v.state.sums.divergence.size() != v.particles.size())
+      throw std::logic_error("ECS: the kernel sums of state k carry no divergence");
     divergence_k_ = v.state.sums.divergence;  // ∇·u^k, formed with the kernel sums of state k
   }
 

@@ -49,6 +49,12 @@ class SchemeSet {
   void for_all(F &&f) {
     for (Active &a : active_) f(*a.scheme);
   }
+  /// Whether some active scheme reads the velocity divergence at the state.
+  bool read_divergence(PositionState state) const {
+    for (const Active &a : active_)
+      if (a.scheme->reads_divergence(state)) return true;
+    return false;
+  }
 
  private:
   struct Active {

@@ -36,6 +36,9 @@ struct SchemeInfo {
   std::vector<KeySpec> keys;
 };
 
+/// The two position states of a step (formulation §11): r^k, and r* after the predictor.
+enum class PositionState { k, star };
+
 template <int dim>
 class Scheme {
  public:
@@ -44,6 +47,9 @@ class Scheme {
   /// State k, after the kernel sums and before the predictor (formulation §11 step 3): keep what
   /// the scheme needs from r^k, u^k.
   virtual void at_state_k(const StepView<dim> &) {}
+  /// Whether the scheme reads KernelSums::divergence at state k (in at_state_k) or at state * (in
+  /// estimate_divergence or add_source): the kernel-sum pass forms it only where it is read.
+  virtual bool reads_divergence(PositionState) const { return false; }
   /// divergence_estimate: write ∇·u* of every particle (0 for non-fluid particles).
   virtual void estimate_divergence(const StepView<dim> &, std::vector<double> &) const {}
   /// ppe_source: add the scheme's term to source.rhs at fluid particles (and to source.open_only

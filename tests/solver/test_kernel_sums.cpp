@@ -1,12 +1,16 @@
-// The kernel-sum pass forms the velocity divergence in the same traversal as the sums
-// (operators/kernel_sums.hpp): it must equal velocity_divergence, which the post-projection
-// diagnostic still uses, to the bit, and asking for it must leave the sums themselves unchanged.
+// The kernel-sum pass forms the velocity divergence and the predictor's viscous sum in the same
+// traversal as the sums (operators/kernel_sums.hpp). The divergence must equal velocity_divergence
+// (which the post-projection diagnostic still uses) and the viscous sum the predictor's own loop of
+// before the fusion (kept here as the reference), to the bit; asking for either must leave the sums
+// unchanged. On the two-layer column (φ = 0.41 under 0.8, walls all round) with random velocities,
+// so that the φ weighting, the skeleton's exclusion and the walls' two velocities all matter.
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "isph/boundaries/wall_extrapolation.hpp"
 #include "isph/neighbours/neighbour_search.hpp"
+#include "isph/neighbours/pair_loop.hpp"
 #include "isph/operators/kernel_sums.hpp"
 #include "isph/operators/velocity_divergence.hpp"
 #include "solver_fixture.hpp"
@@ -14,46 +18,75 @@
 namespace isph {
 namespace {
 
-TEST(KernelSums, TheFusedDivergenceIsVelocityDivergenceBitForBit) {
-  const Case c = load_case_from_text(testing_support::tank_case(0.5, 0.3, 0.01), "test.yaml", {});
-  ParticleSet<2> p = make_initial_particles(c, make_particle_layout(c));
-  const StepContext<2> context(c);
+const std::string two_layer_case = std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml";
+
+/// The predictor's viscous loop as it was before the fusion (4082345, projection/predictor.cpp).
+Vec2 viscous_reference(const StepContext<2> &context, const NeighbourList<2> &neighbours, const ParticleSet<2> &p,
+                       const WallState<2> &walls, const std::vector<Vec2> &u, bool weighted, std::size_t i) {
+  const auto &V = p.volume;
+  const auto &phi = p.volume_fraction;
+  Vec2 laplacian = Vec2::Zero();
+  for_each_pair(i, neighbours, context.grid, p.position, context.kernel.support(),
+                [&](std::uint32_t j, const Vec2 &, double d) {
+                  const bool fluid = p.kind[j] == ParticleKind::fluid;
+                  if (!fluid && !is_boundary(p.kind[j])) return;
+                  const double mean_phi = weighted && fluid ? 0.5 * (phi[i] + phi[j]) / phi[i] : 1.0;
+                  laplacian += (V[j] * 2.0 * mean_phi * context.kernel.F_over_r(d)) *
+                               ((fluid ? u[j] : walls.u_ghost[j]) - u[i]);
+                });
+  return laplacian;
+}
+
+TEST(KernelSums, TheFusedSumsAreTheSeparateLoopsBitForBit) {
+  testing_support::SolverRun run(testing_support::read_text(two_layer_case));  // φ and V as a run has them
+  ParticleSet<2> p = run.particles();
+  const StepContext<2> context(run.c);
   NeighbourSearch<2> search;
   search.update(context, p, false);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> speed(-0.5, 0.5);
-  std::vector<Vec2> u(p.size(), Vec2::Zero());
+  std::vector<Vec2> u(p.size(), Vec2::Zero()), u_kinematic(p.size(), Vec2::Zero());
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == ParticleKind::fluid) u[i] = Vec2(speed(rng), speed(rng));
-  WallState<2> walls;
-  extrapolate_to_walls(context, search.all(), p, u, u, true, walls);
+    if (p.kind[i] == ParticleKind::fluid) u[i] = Vec2(speed(rng), speed(rng)), u_kinematic[i] = Vec2(speed(rng), 0.0);
+  WallState<2> walls;  // u_source and u_ghost differ: the kinematic velocity is another field
+  extrapolate_to_walls(context, search.all(), p, u, u_kinematic, true, walls);
 
-  std::vector<double> reference;
-  velocity_divergence(context, search.all(), p, walls, u, reference);
-  KernelSums<2> plain, with_divergence, with_viscous;
+  std::vector<double> divergence;
+  velocity_divergence(context, search.all(), p, walls, u, divergence);
+  KernelSums<2> plain;
   compute_kernel_sums(context, search.all(), p, GradientCorrection<2>{}, plain);
-  const StateVelocity<2> state_star{u, walls, false, false}, state_k{u, walls, true, true};
-  compute_kernel_sums(context, search.all(), p, GradientCorrection<2>{}, with_divergence, &state_star);
-  compute_kernel_sums(context, search.all(), p, GradientCorrection<2>{}, with_viscous, &state_k);
-
-  std::size_t fluid = 0, nonzero = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != ParticleKind::fluid) continue;
-    ++fluid;
-    nonzero += reference[i] != 0.0;
-    ASSERT_EQ(with_divergence.divergence[i], reference[i]) << "particle " << i;
-    ASSERT_EQ(with_viscous.divergence[i], reference[i]) << "particle " << i;
-    ASSERT_EQ(with_divergence.shepard[i], plain.shepard[i]);
-    ASSERT_EQ(with_viscous.shepard[i], plain.shepard[i]);
-    ASSERT_EQ(with_viscous.lambda_min[i], plain.lambda_min[i]);
-    ASSERT_EQ(with_viscous.normal[i], plain.normal[i]);
-    ASSERT_EQ(with_viscous.neighbour_count[i], plain.neighbour_count[i]);
+  std::size_t fluid = 0, porous = 0;
+  for (const bool weighted : {false, true}) {
+    const StateVelocity<2> star{u, walls, true, false, weighted}, k{u, walls, true, true, weighted},
+        viscous_only{u, walls, false, true, weighted};
+    KernelSums<2> at_star, at_k, without_divergence;
+    compute_kernel_sums(context, search.all(), p, GradientCorrection<2>{}, at_star, &star);
+    compute_kernel_sums(context, search.all(), p, GradientCorrection<2>{}, at_k, &k);
+    compute_kernel_sums(context, search.all(), p, GradientCorrection<2>{}, without_divergence, &viscous_only);
+    EXPECT_TRUE(at_star.viscous.empty());
+    EXPECT_TRUE(without_divergence.divergence.empty());
+    fluid = porous = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != ParticleKind::fluid) continue;
+      ++fluid;
+      porous += p.volume_fraction[i] < 0.99;
+      ASSERT_EQ(at_star.divergence[i], divergence[i]) << "particle " << i;
+      ASSERT_EQ(at_k.divergence[i], divergence[i]) << "particle " << i;
+      const Vec2 reference = viscous_reference(context, search.all(), p, walls, u, weighted, i);
+      ASSERT_EQ(at_k.viscous[i], reference) << "particle " << i << (weighted ? ", φ-weighted" : "");
+      ASSERT_EQ(without_divergence.viscous[i], reference) << "particle " << i;
+      for (const KernelSums<2> *s : {&at_star, &at_k, &without_divergence}) {
+        ASSERT_EQ(s->shepard[i], plain.shepard[i]);
+        ASSERT_EQ(s->lambda_min[i], plain.lambda_min[i]);
+        ASSERT_EQ(s->correction[i], plain.correction[i]);
+        ASSERT_EQ(s->normal[i], plain.normal[i]);
+        ASSERT_EQ(s->neighbour_count[i], plain.neighbour_count[i]);
+      }
+    }
   }
-  EXPECT_GT(fluid, 1000u);
-  EXPECT_EQ(nonzero, fluid);  // a random field: no divergence vanishes by accident
-  EXPECT_TRUE(plain.divergence.empty());
-  EXPECT_TRUE(with_divergence.viscous.empty());
-  EXPECT_EQ(with_viscous.viscous.size(), p.size());
+  EXPECT_TRUE(plain.divergence.empty() && plain.viscous.empty());
+  EXPECT_GT(fluid, 500u);
+  EXPECT_GT(porous, fluid / 4);  // the layer is part of the test
 }
 
 }  // namespace
