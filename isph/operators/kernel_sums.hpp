@@ -33,7 +33,7 @@ struct KernelSums {
   std::vector<double> lambda_min;          ///< λ_min(B_i)
   std::vector<int> neighbour_count;        ///< non-skeleton neighbours within the support
   std::vector<Vec<dim>> normal;            ///< outward unit normal (0 where undefined)
-  std::vector<double> divergence;          ///< ∇·u of the velocity given, as velocity_divergence (empty unless asked)
+  std::vector<double> divergence;          ///< ∇·u of the given velocity (empty unless asked)
   std::vector<Vec<dim>> viscous;           ///< the predictor's viscous sum of it (empty unless asked)
 };
 

@@ -88,7 +88,7 @@ StepReport IsphSolver<dim>::advance() {
     Stopwatch pairs(report.t_pairs);
     // 2.–3. State k: porous state, walls (with the ghost velocities of the viscous term), kernel
     // sums, the ECS inputs ε^k and what the schemes take from state k.
-    evaluate_state(particles_.velocity, particles_.velocity, true, report);
+    evaluate_state(particles_.velocity, particles_.velocity, PositionState::k, report);
     density_deviation(s.sums, particles_, context_.lattice, s.deviation_k);
     schemes_.for_all([&](Scheme<dim> &scheme) { scheme.at_state_k(v); });
     predict(context_, s.sums.viscous, s.porous, s.dt, particles_, s.prediction);  // 4. predictor
@@ -102,7 +102,7 @@ StepReport IsphSolver<dim>::advance() {
     // of a fluid at rest (measured: a 50 % pressure spike above a porous layer at the first step; a
     // (1/φ)∇·(φ∇p) Laplacian fixes the statics but grows unstable at the interface within 2 s). The
     // same split as at walls (boundaries/wall_extrapolation.hpp).
-    evaluate_state(s.prediction.u_star, s.prediction.u_old, false, report);
+    evaluate_state(s.prediction.u_star, s.prediction.u_old, PositionState::star, report);
     detect_free_surface(context_, neighbours_.all(), s.sums, s.prediction, particles_, s.surface);
     build_ppe_source(v, schemes_, s.source);
   }
@@ -160,18 +160,18 @@ void IsphSolver<dim>::evaluate_porous(const std::vector<Vec<dim>> &u_kinematic) 
 }
 
 /// The porous state, the wall extrapolation and the kernel sums of the current positions, with the
-/// divergence of u_source (the ECS input at state k, the HS source at state *) and, at state k
-/// (`with_ghosts`), the predictor's viscous sum.
+/// divergence of u_source where a scheme reads it (the ECS input at state k, the HS source at state *)
+/// and, at state k, the walls' ghost velocities and the predictor's viscous sum.
 template <int dim>
 void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic,
-                                     bool with_ghosts, StepReport &report) {
+                                     PositionState state, StepReport &report) {
+  const bool at_k = state == PositionState::k;
   {
     Stopwatch porous(report.t_porous);
     evaluate_porous(u_kinematic);
   }
-  extrapolate_to_walls(context_, neighbours_.all(), particles_, u_source, u_kinematic, with_ghosts, state_.walls);
-  const PositionState state = with_ghosts ? PositionState::k : PositionState::star;
-  const StateVelocity<dim> velocity{u_source, state_.walls, schemes_.read_divergence(state), with_ghosts,
+  extrapolate_to_walls(context_, neighbours_.all(), particles_, u_source, u_kinematic, at_k, state_.walls);
+  const StateVelocity<dim> velocity{u_source, state_.walls, schemes_.read_divergence(state), at_k,
                                     context_.settings.phi_weighted_viscosity};
   compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums, &velocity);
 }

@@ -72,8 +72,8 @@ class IsphSolver {
   enum class Resort { no, scheduled, after_exchange };
   void update_neighbours(Resort resort, StepReport &report);
   void evaluate_porous(const std::vector<Vec<dim>> &u_kinematic);
-  void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts,
-                      StepReport &report);
+  void evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic,
+                      PositionState state, StepReport &report);
   void solve_pressure(StepReport &report);
 
   void exchange_through_open_boundaries(StepReport &report);
