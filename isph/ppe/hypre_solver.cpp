@@ -10,6 +10,10 @@
 // hypre in the hierarchy's row order, the rows that have gone kept as decoupled identity rows
 // (right-hand side 0, so their solution is 0), and the solution is read back in the caller's order.
 // A row the hierarchy has never seen forces a rebuild.
+//
+// With BiCGSTAB the iterations run by default on the OpenMP threads (bicgstab.hpp, amg_vcycle.hpp):
+// hypre builds the hierarchy and the cycle reads its levels in place; the matrix of each solve is
+// used where it lies (copied only when its rows must be put in the hierarchy's order).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -18,12 +22,17 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_ls.h>
 #include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
+#include "isph/ppe/amg_vcycle.hpp"
+#include "isph/ppe/bicgstab.hpp"
+#include "isph/ppe/boomeramg.hpp"
 #include "isph/ppe/linear_solver.hpp"
 
 namespace isph {
@@ -65,10 +74,14 @@ struct RowMap {
   int column(int c) const { return identity ? c : to_setup[c]; }
 
   std::vector<double> gather(const std::vector<double> &v) const {
-    std::vector<double> out(from_setup.size(), 0.0);
+    std::vector<double> out;
+    gather(v, out);
+    return out;
+  }
+  void gather(const std::vector<double> &v, std::vector<double> &out) const {
+    out.assign(from_setup.size(), 0.0);
     for (std::size_t s = 0; s < from_setup.size(); ++s)
       if (from_setup[s] >= 0) out[s] = v[from_setup[s]];
-    return out;
   }
 };
 
@@ -120,6 +133,67 @@ void fill_in_order(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup
   }
 }
 
+/// A in the hierarchy's row order, as fill_in_order lays it out, into P's storage.
+void in_order(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup, CsrMatrix &P) {
+  P.rows = map.rows(A);
+  P.row_offsets = offsets_in_order(A, map);
+  P.columns.resize(P.row_offsets.back());
+  P.values.resize(P.row_offsets.back());
+  fill_in_order(A, map, setup, P.row_offsets, P.columns.data(), P.values.data());
+}
+
+static_assert(std::is_same_v<HYPRE_Int, int> && std::is_same_v<HYPRE_Complex, double>,
+              "the threaded cycle reads hypre's CSR arrays in place");
+
+/// The diagonal block of a ParCSR matrix of one process (it has no other), in place.
+SparseRows local_rows(hypre_ParCSRMatrix *M) {
+  if (hypre_CSRMatrixNumNonzeros(hypre_ParCSRMatrixOffd(M)) > 0)
+    throw std::logic_error("hypre: a one-process matrix with an off-process block");
+  const hypre_CSRMatrix *d = hypre_ParCSRMatrixDiag(M);
+  return {hypre_CSRMatrixNumRows(d), hypre_CSRMatrixI(d), hypre_CSRMatrixJ(d), hypre_CSRMatrixData(d)};
+}
+
+/// The operators and interpolations of a BoomerAMG set-up, in place (valid while it lives, and
+/// the matrix it was set up with).
+AmgHierarchy hierarchy_of(HYPRE_Solver amg) {
+  auto *data = reinterpret_cast<hypre_ParAMGData *>(amg);
+  const int levels = hypre_ParAMGDataNumLevels(data);
+  AmgHierarchy h;
+  for (int l = 0; l < levels; ++l) {
+    h.operators.push_back(local_rows(hypre_ParAMGDataAArray(data)[l]));
+    if (l + 1 < levels) h.interpolations.push_back(local_rows(hypre_ParAMGDataPArray(data)[l]));
+  }
+  // The coarsest level's relaxation as the set-up left it (it overrides the elimination asked for
+  // when coarsening stopped above the largest coarse size).
+  const HYPRE_Int coarsest = hypre_ParAMGDataGridRelaxType(data)[3];
+  if (coarsest != 9 && coarsest != 3)
+    throw std::logic_error("hypre: unexpected coarsest-level relaxation " + std::to_string(coarsest));
+  h.coarsest_sweeps = coarsest == 9 ? 0 : hypre_ParAMGDataNumGridSweeps(data)[3];
+  return h;
+}
+
+/// A BoomerAMG preconditioner as the PPE uses it: one V-cycle per application.
+HYPRE_Solver create_boomeramg() {
+  HYPRE_Solver amg = nullptr;
+  check(HYPRE_BoomerAMGCreate(&amg), "BoomerAMGCreate");
+  HYPRE_BoomerAMGSetPrintLevel(amg, 0);
+  HYPRE_BoomerAMGSetMaxIter(amg, 1);  // one V-cycle per preconditioner application
+  HYPRE_BoomerAMGSetTol(amg, 0.0);
+  HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
+  HYPRE_BoomerAMGSetInterpType(amg, 6);    // extended+i
+  HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
+  HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
+  // One hybrid Gauss–Seidel sweep forward on the way down and one backward on the way up, Gaussian
+  // elimination on the coarsest level: half the smoothing work of a symmetric sweep on each leg,
+  // for about one more BiCGSTAB iteration (two V-cycles) per solve; still a symmetric cycle
+  // (docs/performance.md, "The V-cycle's smoother").
+  HYPRE_BoomerAMGSetCycleRelaxType(amg, 3, 1);
+  HYPRE_BoomerAMGSetCycleRelaxType(amg, 4, 2);
+  HYPRE_BoomerAMGSetCycleRelaxType(amg, 9, 3);
+  HYPRE_BoomerAMGSetNumSweeps(amg, 1);
+  return amg;
+}
+
 /// The PPE matrix as hypre's ParCSR object, whichever way it was handed over.
 class HypreMatrix {
  public:
@@ -157,7 +231,7 @@ class DirectParCsrMatrix final : public HypreMatrix {
 class IjMatrix final : public HypreMatrix {
  public:
   IjMatrix(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup)
-      : IjMatrix(map.identity ? A : in_order(A, map, setup)) {}
+      : IjMatrix(map.identity ? A : ordered(A, map, setup)) {}
   explicit IjMatrix(const CsrMatrix &A) {
     const HYPRE_BigInt last = A.rows - 1;
     check(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, last, 0, last, &ij_), "IJMatrixCreate");
@@ -182,13 +256,9 @@ class IjMatrix final : public HypreMatrix {
   HYPRE_ParCSRMatrix parcsr() const override { return parcsr_; }
 
  private:
-  static CsrMatrix in_order(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup) {
+  static CsrMatrix ordered(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup) {
     CsrMatrix P;
-    P.rows = map.rows(A);
-    P.row_offsets = offsets_in_order(A, map);
-    P.columns.resize(P.row_offsets.back());
-    P.values.resize(P.row_offsets.back());
-    fill_in_order(A, map, setup, P.row_offsets, P.columns.data(), P.values.data());
+    in_order(A, map, setup, P);
     return P;
   }
 
@@ -221,7 +291,9 @@ class HypreVector {
 
 class HypreAmgSolver final : public LinearSolver {
  public:
-  explicit HypreAmgSolver(const LinearSolverSettings &s) : settings_(s) {
+  explicit HypreAmgSolver(const LinearSolverSettings &s)
+      : settings_(s), threaded_(s.cycle == "threaded" && s.method == "bicgstab") {
+    if (s.cycle != "threaded" && s.cycle != "hypre") throw std::invalid_argument("unknown AMG cycle '" + s.cycle + "'");
     ensure_mpi();
     check(HYPRE_Init(), "Init");
   }
@@ -250,6 +322,7 @@ class HypreAmgSolver final : public LinearSolver {
 
   LinearSolveReport solve(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x,
                           const std::vector<std::uint64_t> *row_ids) override {
+    if (threaded_) return solve_on_threads(A, b, x, row_ids);
     LinearSolveReport report;
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<RowMap> matched;
@@ -322,16 +395,64 @@ class HypreAmgSolver final : public LinearSolver {
 
     // Judge convergence ourselves: hypre reports a relative norm of 0 for a zero right-hand side.
     report.converged = report.relative_residual <= settings_.tolerance * (1.0 + 1e-6);
+    fine_matrix_ = std::move(matrix);  // BoomerAMG keeps a pointer to the last fine-level operator
+    return finish(report, t0, ta, t1, t2);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  LinearSolveReport finish(LinearSolveReport report, Clock::time_point t0, Clock::time_point ta,
+                           Clock::time_point t1, Clock::time_point t2) {
     if (report.preconditioner_rebuilt) iterations_after_rebuild_ = std::max(1, report.iterations);
     rebuild_ = report.iterations > settings_.amg_rebuild_factor * iterations_after_rebuild_ + 1;
-    fine_matrix_ = std::move(matrix);  // BoomerAMG keeps a pointer to the last fine-level operator
     report.transfer_seconds = std::chrono::duration<double>(ta - t0).count();
     report.setup_seconds = std::chrono::duration<double>(t1 - ta).count();
     report.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
     return report;
   }
 
- private:
+  /// BiCGSTAB and the V-cycle on the threads; hypre only builds the hierarchy.
+  LinearSolveReport solve_on_threads(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x,
+                                     const std::vector<std::uint64_t> *row_ids) {
+    LinearSolveReport report;
+    const auto t0 = Clock::now();
+    std::optional<RowMap> matched;
+    if (!rebuild_) matched = match_rows(A, row_ids);
+    if (!matched) rebuild_ = true;
+    const RowMap map = rebuild_ ? RowMap{} : *matched;
+    std::unique_ptr<HypreMatrix> setup_matrix;
+    if (rebuild_) setup_matrix = hand_over(A);
+    if (!map.identity) {
+      in_order(A, map, setup_matrix_, ordered_);
+      map.gather(b, ordered_b_);
+      map.gather(x, ordered_x_);
+    }
+    const auto ta = Clock::now();
+    if (rebuild_) {
+      const std::vector<double> zero(A.rows, 0.0);
+      const HypreVector rhs(zero), solution(zero);
+      destroy_amg();
+      build_amg(A, row_ids, *setup_matrix, rhs, solution);
+      fine_matrix_ = std::move(setup_matrix);  // the hierarchy's finest level
+      report.preconditioner_rebuilt = true;
+    }
+    const auto t1 = Clock::now();
+    const CsrMatrix &fine = map.identity ? A : ordered_;
+    const double *rhs = map.identity ? b.data() : ordered_b_.data();
+    double *solution = map.identity ? x.data() : ordered_x_.data();
+    const KrylovResult k = bicgstab_.solve(
+        fine, rhs, solution, [&](const double *v, double *z) { cycle_.apply(fine, v, z); }, settings_.tolerance,
+        settings_.max_iterations);
+    if (!map.identity)
+      for (std::size_t r = 0; r < x.size(); ++r) x[r] = ordered_x_[map.to_setup[r]];
+    const auto t2 = Clock::now();
+    report.iterations = k.iterations;
+    report.relative_residual = k.relative_residual;
+    report.converged = k.converged;
+    return finish(report, t0, ta, t1, t2);
+  }
+
   std::unique_ptr<HypreMatrix> hand_over(const CsrMatrix &A, const RowMap &map = RowMap{}) const {
     if (settings_.transfer == "ij") return std::make_unique<IjMatrix>(A, map, setup_matrix_);
     return std::make_unique<DirectParCsrMatrix>(A, map, setup_matrix_);
@@ -360,23 +481,9 @@ class HypreAmgSolver final : public LinearSolver {
 
   void build_amg(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids, const HypreMatrix &matrix,
                  const HypreVector &rhs, const HypreVector &solution) {
-    check(HYPRE_BoomerAMGCreate(&amg_), "BoomerAMGCreate");
-    HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
-    HYPRE_BoomerAMGSetMaxIter(amg_, 1);  // one V-cycle per preconditioner application
-    HYPRE_BoomerAMGSetTol(amg_, 0.0);
-    HYPRE_BoomerAMGSetCoarsenType(amg_, 10);  // HMIS
-    HYPRE_BoomerAMGSetInterpType(amg_, 6);    // extended+i
-    HYPRE_BoomerAMGSetPMaxElmts(amg_, 4);
-    HYPRE_BoomerAMGSetStrongThreshold(amg_, 0.25);
-    // One hybrid Gauss–Seidel sweep forward on the way down and one backward on the way up, Gaussian
-    // elimination on the coarsest level: half the smoothing work of a symmetric sweep on each leg,
-    // for about one more BiCGSTAB iteration (two V-cycles) per solve; still a symmetric cycle
-    // (docs/performance.md, "The V-cycle's smoother").
-    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 3, 1);
-    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 4, 2);
-    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 9, 3);
-    HYPRE_BoomerAMGSetNumSweeps(amg_, 1);
+    amg_ = create_boomeramg();
     check(HYPRE_BoomerAMGSetup(amg_, matrix.parcsr(), rhs.par(), solution.par()), "BoomerAMGSetup");
+    if (threaded_) cycle_.rebuild(hierarchy_of(amg_));
     rows_ = A.rows;
     setup_matrix_ = A;
     setup_ids_.clear();
@@ -396,6 +503,11 @@ class HypreAmgSolver final : public LinearSolver {
   }
 
   LinearSolverSettings settings_;
+  bool threaded_ = false;
+  AmgVCycle cycle_;
+  Bicgstab bicgstab_;
+  CsrMatrix ordered_;  ///< the matrix of a solve in the hierarchy's row order (kept: its storage is reused)
+  std::vector<double> ordered_b_, ordered_x_;
   HYPRE_Solver amg_ = nullptr;
   std::unique_ptr<HypreMatrix> fine_matrix_;
   CsrMatrix setup_matrix_;
@@ -410,6 +522,36 @@ class HypreAmgSolver final : public LinearSolver {
 
 std::unique_ptr<LinearSolver> make_hypre_solver(const LinearSolverSettings &settings) {
   return std::make_unique<HypreAmgSolver>(settings);
+}
+
+struct BoomerAmg::Setup {
+  explicit Setup(const CsrMatrix &A) : matrix(A, RowMap{}, CsrMatrix{}), zero(A.rows, 0.0) {}
+  ~Setup() {
+    if (amg) HYPRE_BoomerAMGDestroy(amg);
+  }
+  DirectParCsrMatrix matrix;
+  std::vector<double> zero;
+  HYPRE_Solver amg = nullptr;
+};
+
+BoomerAmg::BoomerAmg(const CsrMatrix &A) {
+  ensure_mpi();
+  setup_ = std::make_unique<Setup>(A);
+  const HypreVector rhs(setup_->zero), solution(setup_->zero);
+  setup_->amg = create_boomeramg();
+  check(HYPRE_BoomerAMGSetup(setup_->amg, setup_->matrix.parcsr(), rhs.par(), solution.par()), "BoomerAMGSetup");
+}
+
+BoomerAmg::~BoomerAmg() = default;
+
+AmgHierarchy BoomerAmg::hierarchy() const { return hierarchy_of(setup_->amg); }
+
+std::vector<double> BoomerAmg::cycle(const std::vector<double> &f) const {
+  const HypreVector rhs(f), u(setup_->zero);
+  check(HYPRE_BoomerAMGSolve(setup_->amg, setup_->matrix.parcsr(), rhs.par(), u.par()), "BoomerAMGSolve");
+  std::vector<double> out(f.size());
+  u.get(out);
+  return out;
 }
 
 }  // namespace isph

@@ -39,6 +39,10 @@ struct LinearSolverSettings {
   /// BoomerAMG's smoothers expect), `ij` goes through its IJ interface (the reference the direct
   /// fill is tested bit-identical against, and the benchmark's "before").
   std::string transfer = "direct";
+  /// amg with bicgstab: `threaded` runs the Krylov method and the V-cycle on the OpenMP threads on
+  /// the hierarchy BoomerAMG built (amg_vcycle.hpp, bicgstab.hpp); `hypre` runs hypre's own, on one
+  /// core (Debian's hypre has no OpenMP).
+  std::string cycle = "threaded";
 };
 
 /// What a solver carries from one solve to the next (the matrix its preconditioner was built

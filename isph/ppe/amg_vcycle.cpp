@@ -1,0 +1,166 @@
+#include "isph/ppe/amg_vcycle.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "isph/ppe/row_blocks.hpp"
+
+namespace isph {
+
+namespace {
+
+/// R = Pᵀ (P with `columns` columns), into R's storage.
+void transpose(const SparseRows &P, int columns, CsrMatrix &R) {
+  const int entries = P.offsets[P.rows];
+  R.rows = columns;
+  R.row_offsets.assign(columns + 1, 0);
+  for (int e = 0; e < entries; ++e) ++R.row_offsets[P.columns[e] + 1];
+  for (int c = 0; c < columns; ++c) R.row_offsets[c + 1] += R.row_offsets[c];
+  R.columns.resize(entries);
+  R.values.resize(entries);
+  std::vector<int> next(R.row_offsets.begin(), R.row_offsets.end() - 1);
+  for (int r = 0; r < P.rows; ++r)
+    for (int e = P.offsets[r]; e < P.offsets[r + 1]; ++e) {
+      const int k = next[P.columns[e]]++;
+      R.columns[k] = r;
+      R.values[k] = P.values[e];
+    }
+}
+
+/// One Gauss–Seidel sweep over rows [begin, end) of A u = f, forward or backward. A column
+/// outside the block is read from `before` (the values before the sweep), or taken as 0 when
+/// `before` is null (a sweep from u = 0).
+template <bool forward, bool whole>
+void sweep_rows(const SparseRows &A, const double *f, double *u, const double *before, int begin, int end) {
+  for (int n = 0; n < end - begin; ++n) {
+    const int i = forward ? begin + n : end - 1 - n;
+    double s = f[i], diagonal = 0.0;
+    for (int e = A.offsets[i]; e < A.offsets[i + 1]; ++e) {
+      const int j = A.columns[e];
+      if (j == i) {
+        diagonal = A.values[e];
+      } else if (whole || (j >= begin && j < end)) {
+        s -= A.values[e] * u[j];
+      } else if (before) {
+        s -= A.values[e] * before[j];
+      }
+    }
+    if (diagonal != 0.0) u[i] = s / diagonal;
+  }
+}
+
+template <bool forward>
+void sweep(const SparseRows &A, const double *f, double *u, const double *before, int begin, int end) {
+  if (begin == 0 && end == A.rows)  // one block: every column is the block's own
+    sweep_rows<forward, true>(A, f, u, before, begin, end);
+  else
+    sweep_rows<forward, false>(A, f, u, before, begin, end);
+}
+
+/// y[begin, end) = M x, rows of M.
+void multiply_rows(const SparseRows &M, const double *x, double *y, int begin, int end) {
+  for (int i = begin; i < end; ++i) {
+    double s = 0.0;
+    for (int e = M.offsets[i]; e < M.offsets[i + 1]; ++e) s += M.values[e] * x[M.columns[e]];
+    y[i] = s;
+  }
+}
+
+}  // namespace
+
+void AmgVCycle::rebuild(const AmgHierarchy &h) {
+  const std::size_t L = h.operators.size();
+  if (L == 0 || h.interpolations.size() + 1 != L) throw std::logic_error("AmgVCycle: inconsistent hierarchy");
+  levels_.resize(L);
+  for (std::size_t l = 0; l < L; ++l) {
+    Level &level = levels_[l];
+    const int n = h.operators[l].rows;
+    level.A = h.operators[l];
+    level.P = l + 1 < L ? h.interpolations[l] : SparseRows{};
+    if (l + 1 < L) transpose(level.P, h.operators[l + 1].rows, level.R);
+    level.f.resize(l > 0 ? n : 0);
+    level.u.resize(l > 0 ? n : 0);
+    level.r.resize(l + 1 < L ? n : 0);
+    level.before.resize(n);
+  }
+  coarsest_sweeps_ = h.coarsest_sweeps;
+  if (coarsest_sweeps_ == 0) {
+    const SparseRows &C = levels_.back().A;
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(C.rows, C.rows);
+    for (int r = 0; r < C.rows; ++r)
+      for (int e = C.offsets[r]; e < C.offsets[r + 1]; ++e) dense(r, C.columns[e]) += C.values[e];
+    coarsest_.compute(dense);
+  }
+}
+
+void AmgVCycle::relax_coarsest(const SparseRows &A, const double *f, double *u, std::vector<double> &before) {
+  const int n = A.rows;
+  if (coarsest_sweeps_ == 0) {
+    Eigen::Map<Eigen::VectorXd>(u, n) = coarsest_.solve(Eigen::Map<const Eigen::VectorXd>(f, n));
+    return;
+  }
+  row_blocks::in_blocks(n, [&](int t, int T) {
+    const int begin = row_blocks::block_begin(n, t, T), end = row_blocks::block_begin(n, t + 1, T);
+    std::fill(u + begin, u + end, 0.0);
+    sweep<true>(A, f, u, nullptr, begin, end);
+    for (int k = 1; k < coarsest_sweeps_; ++k) {
+#pragma omp barrier
+      if (T > 1) std::copy(u + begin, u + end, before.data() + begin);
+#pragma omp barrier
+      sweep<true>(A, f, u, T > 1 ? before.data() : nullptr, begin, end);
+    }
+  });
+}
+
+void AmgVCycle::down(const SparseRows &A, Level &level, const double *f, double *u, std::vector<double> &coarse_f) {
+  const int n = A.rows, nc = level.R.rows;
+  const SparseRows R = SparseRows::of(level.R);
+  row_blocks::in_blocks(n, [&](int t, int T) {
+    const int begin = row_blocks::block_begin(n, t, T), end = row_blocks::block_begin(n, t + 1, T);
+    std::fill(u + begin, u + end, 0.0);
+    sweep<true>(A, f, u, nullptr, begin, end);
+#pragma omp barrier
+    multiply_rows(A, u, level.r.data(), begin, end);
+    for (int i = begin; i < end; ++i) level.r[i] = f[i] - level.r[i];
+#pragma omp barrier
+    multiply_rows(R, level.r.data(), coarse_f.data(), row_blocks::block_begin(nc, t, T),
+                  row_blocks::block_begin(nc, t + 1, T));
+  });
+}
+
+void AmgVCycle::up(const SparseRows &A, Level &level, const double *f, double *u,
+                   const std::vector<double> &coarse_u) {
+  const int n = A.rows;
+  const SparseRows &P = level.P;
+  row_blocks::in_blocks(n, [&](int t, int T) {
+    const int begin = row_blocks::block_begin(n, t, T), end = row_blocks::block_begin(n, t + 1, T);
+    for (int i = begin; i < end; ++i) {
+      double s = u[i];
+      for (int e = P.offsets[i]; e < P.offsets[i + 1]; ++e) s += P.values[e] * coarse_u[P.columns[e]];
+      u[i] = s;
+    }
+    if (T > 1) std::copy(u + begin, u + end, level.before.data() + begin);
+#pragma omp barrier
+    sweep<false>(A, f, u, T > 1 ? level.before.data() : nullptr, begin, end);
+  });
+}
+
+void AmgVCycle::apply(const CsrMatrix &fine, const double *f, double *u) {
+  const int L = levels();
+  if (L == 0) throw std::logic_error("AmgVCycle: no hierarchy");
+  if (fine.rows != levels_[0].A.rows) throw std::logic_error("AmgVCycle: the matrix is not the hierarchy's size");
+  const SparseRows A0 = SparseRows::of(fine);
+  if (L == 1) {
+    relax_coarsest(coarsest_sweeps_ == 0 ? levels_[0].A : A0, f, u, levels_[0].before);
+    return;
+  }
+  auto op = [&](int l) -> const SparseRows & { return l == 0 ? A0 : levels_[l].A; };
+  auto rhs = [&](int l) -> const double * { return l == 0 ? f : levels_[l].f.data(); };
+  auto sol = [&](int l) -> double * { return l == 0 ? u : levels_[l].u.data(); };
+  for (int l = 0; l + 1 < L; ++l) down(op(l), levels_[l], rhs(l), sol(l), levels_[l + 1].f);
+  Level &c = levels_.back();
+  relax_coarsest(c.A, c.f.data(), c.u.data(), c.before);
+  for (int l = L - 2; l >= 0; --l) up(op(l), levels_[l], rhs(l), sol(l), levels_[l + 1].u);
+}
+
+}  // namespace isph

@@ -1,0 +1,73 @@
+#pragma once
+// One V(1,1)-cycle of algebraic multigrid on the OpenMP threads, on a hierarchy BoomerAMG built.
+//
+// Debian's hypre has no OpenMP, so its own cycle runs on one core; the hierarchy's set-up is rare
+// (it is reused over many steps) but the cycle runs twice per BiCGSTAB iteration and was half the
+// step at 10^5 particles. This is the cycle hypre is configured for (hypre_solver.cpp): from a
+// zero guess, one forward Gauss–Seidel sweep on each level on the way down, Gaussian elimination
+// (LU with partial pivoting) on the coarsest, one backward sweep on the way up; the fine level
+// is the current matrix, the coarser ones the set-up's. Where BoomerAMG's coarsening stops early
+// it relaxes the coarsest level instead of eliminating, and so does this cycle. On several
+// threads each thread sweeps its own block of rows and reads the other blocks' values from
+// before the sweep — what hypre's "hybrid" Gauss–Seidel (relax types 3 and 4) does across MPI
+// ranks or threads — so the result depends on the thread count but not on the run
+// (docs/performance.md, "The threaded V-cycle").
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "isph/ppe/csr_matrix.hpp"
+
+namespace isph {
+
+/// The rows of a sparse matrix in CSR arrays that someone else owns (hypre, or a CsrMatrix).
+struct SparseRows {
+  int rows = 0;
+  const int *offsets = nullptr;  ///< rows + 1
+  const int *columns = nullptr;
+  const double *values = nullptr;
+
+  static SparseRows of(const CsrMatrix &A) { return {A.rows, A.row_offsets.data(), A.columns.data(), A.values.data()}; }
+};
+
+/// A multigrid hierarchy, not owned: the operator of each level (level 0: the set-up matrix) and
+/// the interpolation from each level to the next finer one.
+struct AmgHierarchy {
+  std::vector<SparseRows> operators;       ///< A_0 … A_{L−1}
+  std::vector<SparseRows> interpolations;  ///< P_0 … P_{L−2}: P_l has A_l's rows, A_{l+1}'s columns
+  /// The coarsest level: solved by LU (0), or relaxed by this many forward Gauss–Seidel sweeps
+  /// from 0 — what BoomerAMG does instead of its elimination when coarsening stops early (no
+  /// strong connections left) above its largest coarse size.
+  int coarsest_sweeps = 0;
+};
+
+class AmgVCycle {
+ public:
+  /// Takes a hierarchy whose arrays outlive every apply() until the next rebuild; forms the
+  /// restrictions Pᵀ and the coarsest level's LU, reusing the storage of the last hierarchy.
+  void rebuild(const AmgHierarchy &hierarchy);
+
+  int levels() const { return static_cast<int>(levels_.size()); }
+
+  /// u ≈ A⁻¹ f by one cycle from u = 0, with `fine` (the hierarchy's row count and order) as the
+  /// finest level's operator.
+  void apply(const CsrMatrix &fine, const double *f, double *u);
+
+ private:
+  struct Level {
+    SparseRows A;  ///< level 0: used only by a one-level hierarchy (it smooths with apply()'s matrix)
+    SparseRows P;  ///< to this level from the next coarser one (none on the coarsest)
+    CsrMatrix R;   ///< Pᵀ: from this level to the next coarser one
+    std::vector<double> f, u, r, before;
+  };
+
+  void down(const SparseRows &A, Level &level, const double *f, double *u, std::vector<double> &coarse_f);
+  void up(const SparseRows &A, Level &level, const double *f, double *u, const std::vector<double> &coarse_u);
+  void relax_coarsest(const SparseRows &A, const double *f, double *u, std::vector<double> &before);
+
+  std::vector<Level> levels_;
+  int coarsest_sweeps_ = 0;
+  Eigen::PartialPivLU<Eigen::MatrixXd> coarsest_;
+};
+
+}  // namespace isph

@@ -1,0 +1,154 @@
+#include "isph/ppe/bicgstab.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "isph/ppe/row_blocks.hpp"
+
+namespace isph {
+
+namespace {
+
+using row_blocks::for_each_block;
+using row_blocks::sum_blocks;
+
+double row_times(const CsrMatrix &A, const double *x, int i) {
+  double s = 0.0;
+  for (int e = A.row_offsets[i]; e < A.row_offsets[i + 1]; ++e) s += A.values[e] * x[A.columns[e]];
+  return s;
+}
+
+/// r = b − A x; returns ‖r‖².
+double residual(const CsrMatrix &A, const double *b, const double *x, double *r) {
+  return sum_blocks<1>(A.rows, [&](int begin, int end) {
+    double rr = 0.0;
+    for (int i = begin; i < end; ++i) {
+      r[i] = b[i] - row_times(A, x, i);
+      rr += r[i] * r[i];
+    }
+    return std::array<double, 1>{rr};
+  })[0];
+}
+
+/// y = A x; returns ⟨a, y⟩.
+double multiply_and_dot(const CsrMatrix &A, const double *x, double *y, const double *a) {
+  return sum_blocks<1>(A.rows, [&](int begin, int end) {
+    double ay = 0.0;
+    for (int i = begin; i < end; ++i) {
+      y[i] = row_times(A, x, i);
+      ay += a[i] * y[i];
+    }
+    return std::array<double, 1>{ay};
+  })[0];
+}
+
+/// y = A x; returns (⟨a, y⟩, ⟨b, y⟩).
+std::array<double, 2> multiply_and_dot(const CsrMatrix &A, const double *x, double *y, const double *a,
+                                       const double *b) {
+  return sum_blocks<2>(A.rows, [&](int begin, int end) {
+    double ay = 0.0, by = 0.0;
+    for (int i = begin; i < end; ++i) {
+      y[i] = row_times(A, x, i);
+      ay += a[i] * y[i];
+      by += b[i] * y[i];
+    }
+    return std::array<double, 2>{ay, by};
+  });
+}
+
+/// x += α v, r −= α q; returns (‖r‖², ⟨r0, r⟩).
+std::array<double, 2> update(int n, double alpha, const double *v, const double *q, double *x, double *r,
+                             const double *r0) {
+  return sum_blocks<2>(n, [&](int begin, int end) {
+    double rr = 0.0, r0r = 0.0;
+    for (int i = begin; i < end; ++i) {
+      x[i] += alpha * v[i];
+      r[i] -= alpha * q[i];
+      rr += r[i] * r[i];
+      r0r += r0[i] * r[i];
+    }
+    return std::array<double, 2>{rr, r0r};
+  });
+}
+
+}  // namespace
+
+KrylovResult Bicgstab::solve(const CsrMatrix &A, const double *b, double *x, const Preconditioner &M,
+                             double tolerance, int max_iterations) {
+  const int n = A.rows;
+  KrylovResult result;
+  const double bb = sum_blocks<1>(n, [&](int begin, int end) {
+    double s = 0.0;
+    for (int i = begin; i < end; ++i) s += b[i] * b[i];
+    return std::array<double, 1>{s};
+  })[0];
+  if (bb == 0.0) {
+    for_each_block(n, [&](int begin, int end) { std::fill(x + begin, x + end, 0.0); });
+    result.converged = true;
+    return result;
+  }
+  for (auto *w : {&r_, &r0_, &p_, &v_, &q_, &s_}) w->resize(n);
+  double *r = r_.data(), *r0 = r0_.data(), *p = p_.data(), *v = v_.data(), *q = q_.data(), *s = s_.data();
+  const double limit = tolerance * tolerance * bb;
+  double rr = residual(A, b, x, r);
+
+  // (Re)starts the directions from the residual r.
+  double rho = 0.0;
+  auto restart = [&] {
+    for_each_block(n, [&](int begin, int end) {
+      std::copy(r + begin, r + end, r0 + begin);
+      std::copy(r + begin, r + end, p + begin);
+    });
+    rho = rr;
+  };
+  // A converged recursive residual is accepted only if the true one agrees.
+  auto confirmed = [&] {
+    rr = residual(A, b, x, r);
+    if (rr <= limit) return true;
+    restart();
+    return false;
+  };
+
+  if (rr > limit) restart();
+  int it = 0;
+  while (rr > limit && it < max_iterations) {
+    ++it;
+    M(p, v);
+    const double r0q = multiply_and_dot(A, v, q, r0);
+    if (r0q == 0.0 || rho == 0.0) {  // breakdown: start again from the true residual
+      rr = residual(A, b, x, r);
+      restart();
+      continue;
+    }
+    const double alpha = rho / r0q;
+    rr = update(n, alpha, v, q, x, r, r0)[0];
+    if (rr <= limit && confirmed()) break;
+    if (rr <= limit) continue;
+    M(r, v);
+    const auto [sr, ss] = multiply_and_dot(A, v, s, r, s);
+    const double omega = ss > 0.0 ? sr / ss : 0.0;
+    const auto [rr_new, rho_new] = update(n, omega, v, s, x, r, r0);
+    rr = rr_new;
+    if (rr <= limit) {
+      if (confirmed()) break;
+      continue;
+    }
+    if (omega == 0.0) {
+      restart();
+      continue;
+    }
+    const double beta = (rho_new / rho) * (alpha / omega);
+    rho = rho_new;
+    for_each_block(n, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) p[i] = r[i] + beta * (p[i] - omega * q[i]);
+    });
+  }
+  if (rr > limit) rr = residual(A, b, x, r);  // not converged: report the true residual
+  result.iterations = it;
+  result.relative_residual = std::sqrt(rr / bb);
+  result.converged = rr <= limit;
+  return result;
+}
+
+}  // namespace isph

@@ -1,0 +1,141 @@
+// The threaded V-cycle and BiCGSTAB (amg_vcycle.hpp, bicgstab.hpp) against hypre's own: on one
+// thread the cycle is hypre's to round-off; on two, each thread's block of rows reads the other's
+// values from before the sweep (hybrid Gauss–Seidel), which costs no iterations, and repeated
+// solves are bit-identical.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "isph/ppe/amg_vcycle.hpp"
+#include "isph/ppe/boomeramg.hpp"
+#include "isph/ppe/linear_solver.hpp"
+
+namespace isph {
+namespace {
+
+/// A 2-D nine-point convection–diffusion matrix on an n × n grid with Dirichlet rows on its
+/// boundary: not symmetric, about the PPE's row length and row order (cells of a lattice).
+CsrMatrix nine_point(int n, double peclet) {
+  CsrMatrix A;
+  A.rows = n * n;
+  A.row_offsets.push_back(0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      for (int di = -1; di <= 1; ++di)
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int a = i + di, b = j + dj;
+          if (a < 0 || a >= n || b < 0 || b >= n) continue;
+          double v = (di == 0 && dj == 0) ? 8.0 + 0.5 : -1.0;
+          if (!(di == 0 && dj == 0)) v += peclet * (di + dj);
+          A.columns.push_back(a * n + b);
+          A.values.push_back(v);
+        }
+      A.row_offsets.push_back(static_cast<int>(A.columns.size()));
+    }
+  return A;
+}
+
+std::vector<double> smooth_field(int rows) {
+  std::vector<double> f(rows);
+  for (int i = 0; i < rows; ++i) f[i] = std::sin(0.013 * i) + 0.3 * std::cos(0.0021 * i * i);
+  return f;
+}
+
+double max_abs(const std::vector<double> &v) {
+  double m = 0.0;
+  for (const double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+class OneThread : public testing::Test {
+ protected:
+  void SetUp() override {
+    threads_ = omp_get_max_threads();
+    omp_set_num_threads(1);
+  }
+  void TearDown() override { omp_set_num_threads(threads_); }
+  int threads_ = 1;
+};
+
+// The whole cycle — forward Gauss–Seidel down, the coarsest level, interpolation, backward
+// Gauss–Seidel up — applied to one right-hand side: hypre's and ours agree to a few units of
+// round-off (1e-13 of the largest entry; a different smoother, ordering or coarsest-level
+// treatment differs by 1e-9 to 1e-2). Both ways BoomerAMG ends a hierarchy are covered: an
+// elimination on a level of at most 9 rows, and a Gauss–Seidel sweep on a larger one where the
+// coarsening stopped (no strong connections left: the symmetric matrix here).
+TEST_F(OneThread, TheCycleIsBoomerAmgsToRoundOff) {
+  bool eliminated = false, relaxed = false;
+  for (const double peclet : {0.0, 0.2})
+    for (const int n : {50, 80}) {
+      const CsrMatrix A = nine_point(n, peclet);
+      const std::vector<double> f = smooth_field(A.rows);
+      const BoomerAmg boomeramg(A);
+      const AmgHierarchy h = boomeramg.hierarchy();
+      (h.coarsest_sweeps == 0 ? eliminated : relaxed) = true;
+      AmgVCycle cycle;
+      cycle.rebuild(h);
+      ASSERT_GE(cycle.levels(), 4);
+      std::vector<double> ours(A.rows, 1.0);  // overwritten: the cycle starts from 0
+      cycle.apply(A, f.data(), ours.data());
+      const std::vector<double> theirs = boomeramg.cycle(f);
+      double difference = 0.0;
+      for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(ours[i] - theirs[i]));
+      EXPECT_LE(difference, 1e-13 * max_abs(theirs)) << "n = " << n << ", Péclet " << peclet;
+    }
+  EXPECT_TRUE(eliminated);
+  EXPECT_TRUE(relaxed);
+}
+
+LinearSolverSettings bicgstab_amg(const std::string &cycle) {
+  LinearSolverSettings s{"bicgstab", "amg", 1e-10, 200, 1.5};
+  s.cycle = cycle;
+  return s;
+}
+
+// Through the solver: the same iterations as hypre's BiCGSTAB and cycle, and the same solution to
+// far below what the tolerance allows (1e-9 of the largest entry where 1e-10 relative residual
+// leaves room for ~1e-8).
+TEST_F(OneThread, SolvesAsHypresBicgstabDoes) {
+  const CsrMatrix A = nine_point(80, 0.2);
+  const std::vector<double> b = smooth_field(A.rows);
+  std::vector<double> x_ours(A.rows, 0.0), x_hypre(A.rows, 0.0);
+  const LinearSolveReport ours = make_linear_solver(bicgstab_amg("threaded"))->solve(A, b, x_ours);
+  const LinearSolveReport theirs = make_linear_solver(bicgstab_amg("hypre"))->solve(A, b, x_hypre);
+  ASSERT_TRUE(ours.converged);
+  ASSERT_TRUE(theirs.converged);
+  EXPECT_EQ(ours.iterations, theirs.iterations);
+  double difference = 0.0;
+  for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(x_ours[i] - x_hypre[i]));
+  EXPECT_LE(difference, 1e-9 * max_abs(x_hypre));
+}
+
+// On two threads (rows above row_blocks::parallel_rows): converged, at most one iteration more
+// than on one thread, and a second solve from the same start bit-identical to the first.
+TEST(ThreadedAmg, TwoThreadsConvergeDeterministically) {
+  const int threads = omp_get_max_threads();
+  const CsrMatrix A = nine_point(120, 0.2);
+  const std::vector<double> b = smooth_field(A.rows);
+  omp_set_num_threads(1);
+  std::vector<double> x1(A.rows, 0.0);
+  const LinearSolveReport one = make_linear_solver(bicgstab_amg("threaded"))->solve(A, b, x1);
+  omp_set_num_threads(2);
+  std::vector<double> x2(A.rows, 0.0), x3(A.rows, 0.0);
+  auto solver = make_linear_solver(bicgstab_amg("threaded"));
+  const LinearSolveReport two = solver->solve(A, b, x2);
+  solver->invalidate();
+  const LinearSolveReport again = solver->solve(A, b, x3);
+  omp_set_num_threads(threads);
+  ASSERT_TRUE(one.converged);
+  ASSERT_TRUE(two.converged);
+  EXPECT_LE(two.iterations, one.iterations + 1);
+  EXPECT_EQ(two.iterations, again.iterations);
+  EXPECT_EQ(x2, x3);
+  EXPECT_LE(two.relative_residual, 1e-10);
+}
+
+}  // namespace
+}  // namespace isph
