@@ -23,6 +23,10 @@ if [ -n "$tolerance" ]; then
   schemes=iisph
   extra="--tolerance $tolerance"
 fi
+if ! /usr/bin/python3 -c 'import pysph' 2>/dev/null; then
+  echo "run_peers.sh: PySPH is not installed (apt-get install python3-pysph)" >&2
+  exit 2
+fi
 mkdir -p "$(dirname "$csv")"
 rm -f "$csv"
 work=$(mktemp -d)

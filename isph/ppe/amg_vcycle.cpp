@@ -57,14 +57,12 @@ void sweep(const SparseRows &A, const double *f, double *u, const double *before
     sweep_rows<forward, false>(A, f, u, before, begin, end);
 }
 
-/// y[begin, end) = M x, rows of M.
-void multiply_rows(const SparseRows &M, const double *x, double *y, int begin, int end) {
-  for (int i = begin; i < end; ++i) {
-    double s = 0.0;
-    for (int e = M.offsets[i]; e < M.offsets[i + 1]; ++e) s += M.values[e] * x[M.columns[e]];
-    y[i] = s;
-  }
-}
+/// The rows [begin, end) of a level that `block` of `blocks` sweeps.
+struct Block {
+  int begin, end;
+  Block(int n, int block, int blocks)
+      : begin(row_blocks::block_begin(n, block, blocks)), end(row_blocks::block_begin(n, block + 1, blocks)) {}
+};
 
 }  // namespace
 
@@ -100,7 +98,7 @@ void AmgVCycle::relax_coarsest(const SparseRows &A, const double *f, double *u, 
     return;
   }
   row_blocks::in_blocks(n, [&](int t, int T) {
-    const int begin = row_blocks::block_begin(n, t, T), end = row_blocks::block_begin(n, t + 1, T);
+    const auto [begin, end] = Block(n, t, T);
     std::fill(u + begin, u + end, 0.0);
     sweep<true>(A, f, u, nullptr, begin, end);
     for (int k = 1; k < coarsest_sweeps_; ++k) {
@@ -116,15 +114,14 @@ void AmgVCycle::down(const SparseRows &A, Level &level, const double *f, double 
   const int n = A.rows, nc = level.R.rows;
   const SparseRows R = SparseRows::of(level.R);
   row_blocks::in_blocks(n, [&](int t, int T) {
-    const int begin = row_blocks::block_begin(n, t, T), end = row_blocks::block_begin(n, t + 1, T);
+    const auto [begin, end] = Block(n, t, T);
     std::fill(u + begin, u + end, 0.0);
     sweep<true>(A, f, u, nullptr, begin, end);
 #pragma omp barrier
-    multiply_rows(A, u, level.r.data(), begin, end);
-    for (int i = begin; i < end; ++i) level.r[i] = f[i] - level.r[i];
+    for (int i = begin; i < end; ++i) level.r[i] = f[i] - row_dot(A, u, i);
 #pragma omp barrier
-    multiply_rows(R, level.r.data(), coarse_f.data(), row_blocks::block_begin(nc, t, T),
-                  row_blocks::block_begin(nc, t + 1, T));
+    const auto [coarse_begin, coarse_end] = Block(nc, t, T);
+    for (int i = coarse_begin; i < coarse_end; ++i) coarse_f[i] = row_dot(R, level.r.data(), i);
   });
 }
 
@@ -133,12 +130,8 @@ void AmgVCycle::up(const SparseRows &A, Level &level, const double *f, double *u
   const int n = A.rows;
   const SparseRows &P = level.P;
   row_blocks::in_blocks(n, [&](int t, int T) {
-    const int begin = row_blocks::block_begin(n, t, T), end = row_blocks::block_begin(n, t + 1, T);
-    for (int i = begin; i < end; ++i) {
-      double s = u[i];
-      for (int e = P.offsets[i]; e < P.offsets[i + 1]; ++e) s += P.values[e] * coarse_u[P.columns[e]];
-      u[i] = s;
-    }
+    const auto [begin, end] = Block(n, t, T);
+    for (int i = begin; i < end; ++i) u[i] += row_dot(P, coarse_u.data(), i);
     if (T > 1) std::copy(u + begin, u + end, level.before.data() + begin);
 #pragma omp barrier
     sweep<false>(A, f, u, T > 1 ? level.before.data() : nullptr, begin, end);

@@ -11,24 +11,15 @@
 // threads each thread sweeps its own block of rows and reads the other blocks' values from
 // before the sweep — what hypre's "hybrid" Gauss–Seidel (relax types 3 and 4) does across MPI
 // ranks or threads — so the result depends on the thread count but not on the run
-// (docs/performance.md, "The threaded V-cycle").
+// (docs/performance.md, "Stop 25").
 #include <vector>
 
 #include <Eigen/Dense>
 
 #include "isph/ppe/csr_matrix.hpp"
+#include "isph/ppe/sparse_rows.hpp"
 
 namespace isph {
-
-/// The rows of a sparse matrix in CSR arrays that someone else owns (hypre, or a CsrMatrix).
-struct SparseRows {
-  int rows = 0;
-  const int *offsets = nullptr;  ///< rows + 1
-  const int *columns = nullptr;
-  const double *values = nullptr;
-
-  static SparseRows of(const CsrMatrix &A) { return {A.rows, A.row_offsets.data(), A.columns.data(), A.values.data()}; }
-};
 
 /// A multigrid hierarchy, not owned: the operator of each level (level 0: the set-up matrix) and
 /// the interpolation from each level to the next finer one.
@@ -48,6 +39,8 @@ class AmgVCycle {
   void rebuild(const AmgHierarchy &hierarchy);
 
   int levels() const { return static_cast<int>(levels_.size()); }
+  /// Forgets the hierarchy (before the arrays it points to go).
+  void clear() { levels_.clear(); }
 
   /// u ≈ A⁻¹ f by one cycle from u = 0, with `fine` (the hierarchy's row count and order) as the
   /// finest level's operator.
@@ -55,7 +48,7 @@ class AmgVCycle {
 
  private:
   struct Level {
-    SparseRows A;  ///< level 0: used only by a one-level hierarchy (it smooths with apply()'s matrix)
+    SparseRows A;  ///< level 0: its row count (it smooths with apply()'s matrix) and a one-level LU's entries
     SparseRows P;  ///< to this level from the next coarser one (none on the coarsest)
     CsrMatrix R;   ///< Pᵀ: from this level to the next coarser one
     std::vector<double> f, u, r, before;

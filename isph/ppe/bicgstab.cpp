@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "isph/ppe/row_blocks.hpp"
+#include "isph/ppe/sparse_rows.hpp"
 
 namespace isph {
 
@@ -13,43 +14,25 @@ namespace {
 using row_blocks::for_each_block;
 using row_blocks::sum_blocks;
 
-double row_times(const CsrMatrix &A, const double *x, int i) {
-  double s = 0.0;
-  for (int e = A.row_offsets[i]; e < A.row_offsets[i + 1]; ++e) s += A.values[e] * x[A.columns[e]];
-  return s;
-}
-
 /// r = b − A x; returns ‖r‖².
-double residual(const CsrMatrix &A, const double *b, const double *x, double *r) {
+double residual(const SparseRows &A, const double *b, const double *x, double *r) {
   return sum_blocks<1>(A.rows, [&](int begin, int end) {
     double rr = 0.0;
     for (int i = begin; i < end; ++i) {
-      r[i] = b[i] - row_times(A, x, i);
+      r[i] = b[i] - row_dot(A, x, i);
       rr += r[i] * r[i];
     }
     return std::array<double, 1>{rr};
   })[0];
 }
 
-/// y = A x; returns ⟨a, y⟩.
-double multiply_and_dot(const CsrMatrix &A, const double *x, double *y, const double *a) {
-  return sum_blocks<1>(A.rows, [&](int begin, int end) {
-    double ay = 0.0;
-    for (int i = begin; i < end; ++i) {
-      y[i] = row_times(A, x, i);
-      ay += a[i] * y[i];
-    }
-    return std::array<double, 1>{ay};
-  })[0];
-}
-
 /// y = A x; returns (⟨a, y⟩, ⟨b, y⟩).
-std::array<double, 2> multiply_and_dot(const CsrMatrix &A, const double *x, double *y, const double *a,
+std::array<double, 2> multiply_and_dot(const SparseRows &A, const double *x, double *y, const double *a,
                                        const double *b) {
   return sum_blocks<2>(A.rows, [&](int begin, int end) {
     double ay = 0.0, by = 0.0;
     for (int i = begin; i < end; ++i) {
-      y[i] = row_times(A, x, i);
+      y[i] = row_dot(A, x, i);
       ay += a[i] * y[i];
       by += b[i] * y[i];
     }
@@ -74,8 +57,9 @@ std::array<double, 2> update(int n, double alpha, const double *v, const double 
 
 }  // namespace
 
-KrylovResult Bicgstab::solve(const CsrMatrix &A, const double *b, double *x, const Preconditioner &M,
+KrylovResult Bicgstab::solve(const CsrMatrix &matrix, const double *b, double *x, const Preconditioner &M,
                              double tolerance, int max_iterations) {
+  const SparseRows A = SparseRows::of(matrix);
   const int n = A.rows;
   KrylovResult result;
   const double bb = sum_blocks<1>(n, [&](int begin, int end) {
@@ -91,40 +75,43 @@ KrylovResult Bicgstab::solve(const CsrMatrix &A, const double *b, double *x, con
   for (auto *w : {&r_, &r0_, &p_, &v_, &q_, &s_}) w->resize(n);
   double *r = r_.data(), *r0 = r0_.data(), *p = p_.data(), *v = v_.data(), *q = q_.data(), *s = s_.data();
   const double limit = tolerance * tolerance * bb;
-  double rr = residual(A, b, x, r);
+  double rr = 0.0, rho = 0.0, r0r0 = 0.0;
 
-  // (Re)starts the directions from the residual r.
-  double rho = 0.0;
+  // (Re)starts the directions from the true residual of x.
   auto restart = [&] {
+    rr = residual(A, b, x, r);
     for_each_block(n, [&](int begin, int end) {
       std::copy(r + begin, r + end, r0 + begin);
       std::copy(r + begin, r + end, p + begin);
     });
-    rho = rr;
+    rho = r0r0 = rr;
   };
-  // A converged recursive residual is accepted only if the true one agrees.
+  // A converged recursive residual is accepted only if the true one agrees; else a restart.
   auto confirmed = [&] {
-    rr = residual(A, b, x, r);
-    if (rr <= limit) return true;
     restart();
-    return false;
+    return rr <= limit;
   };
+  // A coefficient's denominator lost to round-off against its factors: the method has broken
+  // down (as hypre's test against the machine epsilon).
+  constexpr double epsilon = 1e-14;
+  auto negligible = [&](double value, double scale) { return std::abs(value) <= epsilon * scale; };
 
-  if (rr > limit) restart();
+  restart();
   int it = 0;
   while (rr > limit && it < max_iterations) {
     ++it;
     M(p, v);
-    const double r0q = multiply_and_dot(A, v, q, r0);
-    if (r0q == 0.0 || rho == 0.0) {  // breakdown: start again from the true residual
-      rr = residual(A, b, x, r);
+    const auto [r0q, qq] = multiply_and_dot(A, v, q, r0, q);
+    if (negligible(r0q, std::sqrt(r0r0 * qq))) {
       restart();
       continue;
     }
     const double alpha = rho / r0q;
     rr = update(n, alpha, v, q, x, r, r0)[0];
-    if (rr <= limit && confirmed()) break;
-    if (rr <= limit) continue;
+    if (rr <= limit) {
+      if (confirmed()) break;
+      continue;
+    }
     M(r, v);
     const auto [sr, ss] = multiply_and_dot(A, v, s, r, s);
     const double omega = ss > 0.0 ? sr / ss : 0.0;
@@ -134,7 +121,7 @@ KrylovResult Bicgstab::solve(const CsrMatrix &A, const double *b, double *x, con
       if (confirmed()) break;
       continue;
     }
-    if (omega == 0.0) {
+    if (omega == 0.0 || rho_new == 0.0) {
       restart();
       continue;
     }

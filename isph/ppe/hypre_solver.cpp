@@ -497,6 +497,7 @@ class HypreAmgSolver final : public LinearSolver {
   }
 
   void destroy_amg() {
+    cycle_.clear();  // it points into the hierarchy and the set-up matrix
     if (amg_) HYPRE_BoomerAMGDestroy(amg_);
     amg_ = nullptr;
     fine_matrix_.reset();

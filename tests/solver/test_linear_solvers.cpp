@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "isph/ppe/linear_solver.hpp"
+#include "tests/solver/relative_residual.hpp"
 
 namespace isph {
 namespace {
@@ -37,16 +38,7 @@ CsrMatrix poisson(int n, double shift = 0.0) {
   return A;
 }
 
-double relative_residual(const CsrMatrix &A, const std::vector<double> &b, const std::vector<double> &x) {
-  double r2 = 0, b2 = 0;
-  for (int i = 0; i < A.rows; ++i) {
-    double s = 0;
-    for (int k = A.row_offsets[i]; k < A.row_offsets[i + 1]; ++k) s += A.values[k] * x[A.columns[k]];
-    r2 += (b[i] - s) * (b[i] - s);
-    b2 += b[i] * b[i];
-  }
-  return std::sqrt(r2 / b2);
-}
+using testing_support::relative_residual;
 
 class EveryBackend : public testing::TestWithParam<std::pair<std::string, std::string>> {};
 
@@ -129,6 +121,7 @@ TEST(HypreAmg, DirectParCsrFillSolvesBitIdenticallyToTheIjInterface) {
     std::vector<double> b(A.rows);
     for (int i = 0; i < A.rows; ++i) b[i] = std::cos(0.07 * i) + 0.5;
     LinearSolverSettings s{method, "amg", 1e-9, 200, 1.5};
+    s.cycle = "hypre";  // hypre's own iterations on the matrix handed over
     s.transfer = "ij";
     auto via_ij = make_linear_solver(s);
     s.transfer = "direct";
@@ -257,6 +250,7 @@ TEST(HypreAmg, KeepsTheHierarchyWhenRowsGoAndRebuildsForANewOne) {
 TEST(HypreAmg, RowsInTheHierarchysOrderSolveBitIdenticallyThroughIj) {
   const Numbered s = numbered_system();
   LinearSolverSettings settings{"bicgstab", "amg", 1e-9, 200, 1.5};
+  settings.cycle = "hypre";  // hypre's own iterations on the matrix handed over
   settings.transfer = "ij";
   auto via_ij = make_linear_solver(settings);
   settings.transfer = "direct";

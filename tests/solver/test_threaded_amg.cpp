@@ -13,6 +13,7 @@
 #include "isph/ppe/amg_vcycle.hpp"
 #include "isph/ppe/boomeramg.hpp"
 #include "isph/ppe/linear_solver.hpp"
+#include "tests/solver/relative_residual.hpp"
 
 namespace isph {
 namespace {
@@ -114,7 +115,8 @@ TEST_F(OneThread, SolvesAsHypresBicgstabDoes) {
 }
 
 // On two threads (rows above row_blocks::parallel_rows): converged, at most one iteration more
-// than on one thread, and a second solve from the same start bit-identical to the first.
+// than on one thread, the same solution within what the tolerance allows, and a second solve from
+// the same start bit-identical to the first.
 TEST(ThreadedAmg, TwoThreadsConvergeDeterministically) {
   const int threads = omp_get_max_threads();
   const CsrMatrix A = nine_point(120, 0.2);
@@ -123,18 +125,57 @@ TEST(ThreadedAmg, TwoThreadsConvergeDeterministically) {
   std::vector<double> x1(A.rows, 0.0);
   const LinearSolveReport one = make_linear_solver(bicgstab_amg("threaded"))->solve(A, b, x1);
   omp_set_num_threads(2);
+  int team = 0;
+#pragma omp parallel
+#pragma omp single
+  team = omp_get_num_threads();
   std::vector<double> x2(A.rows, 0.0), x3(A.rows, 0.0);
   auto solver = make_linear_solver(bicgstab_amg("threaded"));
   const LinearSolveReport two = solver->solve(A, b, x2);
   solver->invalidate();
   const LinearSolveReport again = solver->solve(A, b, x3);
   omp_set_num_threads(threads);
+  ASSERT_EQ(team, 2) << "the runtime did not grant two threads";
   ASSERT_TRUE(one.converged);
   ASSERT_TRUE(two.converged);
   EXPECT_LE(two.iterations, one.iterations + 1);
   EXPECT_EQ(two.iterations, again.iterations);
   EXPECT_EQ(x2, x3);
-  EXPECT_LE(two.relative_residual, 1e-10);
+  double difference = 0.0;
+  for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(x2[i] - x1[i]));
+  EXPECT_LE(difference, 1e-8 * max_abs(x1));
+}
+
+// Out of iterations: not converged, and the residual reported is that of the x returned.
+TEST(ThreadedAmg, ReportsTheTrueResidualWhenOutOfIterations) {
+  const CsrMatrix A = nine_point(80, 0.2);
+  const std::vector<double> b = smooth_field(A.rows);
+  LinearSolverSettings s = bicgstab_amg("threaded");
+  s.max_iterations = 1;
+  std::vector<double> x(A.rows, 0.0);
+  const LinearSolveReport r = make_linear_solver(s)->solve(A, b, x);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.iterations, 1);
+  const double true_residual = testing_support::relative_residual(A, b, x);
+  EXPECT_NEAR(r.relative_residual, true_residual, 1e-12 * true_residual);
+  EXPECT_GT(r.relative_residual, 1e-10);
+}
+
+// A hierarchy of one level (an LU of the set-up matrix; BoomerAMG coarsens anything larger than
+// one row at least once, as a 4-row matrix showed): solved, and re-solved for a slightly
+// different matrix with the same hierarchy.
+TEST(ThreadedAmg, SolvesOnAOneLevelHierarchy) {
+  const CsrMatrix A = nine_point(1, 0.2), B = nine_point(1, 0.25);
+  ASSERT_EQ(BoomerAmg(A).hierarchy().operators.size(), 1u);
+  const std::vector<double> b = smooth_field(A.rows);
+  auto solver = make_linear_solver(bicgstab_amg("threaded"));
+  std::vector<double> x(A.rows, 0.0), y(A.rows, 0.0);
+  const LinearSolveReport first = solver->solve(A, b, x);
+  const LinearSolveReport second = solver->solve(B, b, y);
+  EXPECT_TRUE(first.converged);
+  EXPECT_LE(first.iterations, 1);  // an exact preconditioner
+  EXPECT_FALSE(second.preconditioner_rebuilt);
+  EXPECT_TRUE(second.converged);
 }
 
 }  // namespace
