@@ -325,10 +325,7 @@ class HypreAmgSolver final : public LinearSolver {
     if (threaded_) return solve_on_threads(A, b, x, row_ids);
     LinearSolveReport report;
     const auto t0 = std::chrono::steady_clock::now();
-    std::optional<RowMap> matched;
-    if (!rebuild_) matched = match_rows(A, row_ids);
-    if (!matched) rebuild_ = true;
-    const RowMap map = rebuild_ ? RowMap{} : *matched;
+    const RowMap map = map_rows(A, row_ids);
     std::unique_ptr<HypreMatrix> matrix = hand_over(A, map);
     const HypreVector rhs = map.identity ? HypreVector(b) : HypreVector(map.gather(b));
     HypreVector solution = map.identity ? HypreVector(x) : HypreVector(map.gather(x));
@@ -417,10 +414,7 @@ class HypreAmgSolver final : public LinearSolver {
                                      const std::vector<std::uint64_t> *row_ids) {
     LinearSolveReport report;
     const auto t0 = Clock::now();
-    std::optional<RowMap> matched;
-    if (!rebuild_) matched = match_rows(A, row_ids);
-    if (!matched) rebuild_ = true;
-    const RowMap map = rebuild_ ? RowMap{} : *matched;
+    const RowMap map = map_rows(A, row_ids);
     std::unique_ptr<HypreMatrix> setup_matrix;
     if (rebuild_) setup_matrix = hand_over(A);
     if (!map.identity) {
@@ -456,6 +450,14 @@ class HypreAmgSolver final : public LinearSolver {
   std::unique_ptr<HypreMatrix> hand_over(const CsrMatrix &A, const RowMap &map = RowMap{}) const {
     if (settings_.transfer == "ij") return std::make_unique<IjMatrix>(A, map, setup_matrix_);
     return std::make_unique<DirectParCsrMatrix>(A, map, setup_matrix_);
+  }
+
+  /// Where A's rows sit in the hierarchy; the identity, with a rebuild due, if it cannot be kept.
+  RowMap map_rows(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids) {
+    std::optional<RowMap> matched;
+    if (!rebuild_) matched = match_rows(A, row_ids);
+    if (!matched) rebuild_ = true;
+    return rebuild_ ? RowMap{} : *matched;
   }
 
   /// Where A's rows sit in the hierarchy; none if some row is new to it.

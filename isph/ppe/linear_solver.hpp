@@ -8,7 +8,9 @@
 //             rises above `amg_rebuild_factor` times the count right after the last rebuild: the
 //             set-up is most of the cost of a fresh AMG solve. Given the rows' global ids, it
 //             follows rows that were renumbered or removed (particles through the outlet): the
-//             solve runs in the hierarchy's row order (docs/performance.md).
+//             solve runs in the hierarchy's row order (docs/performance.md). With BiCGSTAB (the
+//             default `cycle`) hypre only builds the hierarchy; the iterations and the V-cycle run
+//             on the OpenMP threads (bicgstab.hpp, amg_vcycle.hpp).
 // A solve that does not reach the tolerance is reported, never silently accepted.
 #include <cstdint>
 #include <memory>
