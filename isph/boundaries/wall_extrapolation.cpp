@@ -8,18 +8,25 @@ void extrapolate_to_walls(const StepContext<dim> &context, const NeighbourList<d
                           const std::vector<Vec<dim>> &u_kinematic, bool with_ghosts, WallState<dim> &walls) {
   const std::size_t n = p.size();
   const auto &x = p.position;
-  auto is_fluid = [&](std::size_t i) { return p.kind[i] == ParticleKind::fluid; };
+  const double support = context.kernel.support();
+  // Only the fluid within the support: a neighbour list also holds pairs up to its skin, and which
+  // ones depends on when it was built; kept with weight 0 they became explicit zeros in the PPE's
+  // wall rows, and the AMG set-up (and so the solution's round-off) depended on the list's history.
+  auto is_fluid_within = [&](std::size_t b, std::uint32_t f) {
+    return p.kind[f] == ParticleKind::fluid && context.grid.displacement(x[b], x[f]).squaredNorm() < support * support;
+  };
   walls.offsets.assign(n + 1, 0);
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < n; ++b)
     if (is_boundary(p.kind[b]))
-      for (const std::uint32_t *q = neighbours.begin(b); q != neighbours.end(b); ++q) walls.offsets[b + 1] += is_fluid(*q);
+      for (const std::uint32_t *q = neighbours.begin(b); q != neighbours.end(b); ++q)
+        walls.offsets[b + 1] += is_fluid_within(b, *q);
   for (std::size_t b = 0; b < n; ++b) walls.offsets[b + 1] += walls.offsets[b];
   walls.fluid.assign(walls.offsets[n], 0);
   walls.weight.assign(walls.offsets[n], 0.0);
   walls.hydrostatic.assign(n, 0.0);
   walls.u_source.assign(n, Vec<dim>::Zero());
   if (with_ghosts) walls.u_ghost.assign(n, Vec<dim>::Zero());
-  const double support = context.kernel.support();
 
 #pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < n; ++b) {
@@ -29,10 +36,9 @@ void extrapolate_to_walls(const StepContext<dim> &context, const NeighbourList<d
     Vec<dim> offset = Vec<dim>::Zero(), u_extrapolated = Vec<dim>::Zero(), u_kin = Vec<dim>::Zero();
     for (const std::uint32_t *q = neighbours.begin(b); q != neighbours.end(b); ++q) {
       const std::uint32_t f = *q;
-      if (!is_fluid(f)) continue;
+      if (!is_fluid_within(b, f)) continue;
       const Vec<dim> r = context.grid.displacement(x[b], x[f]);
-      const double d = r.norm();
-      const double w = d < support ? context.kernel.W(d) * p.volume[f] : 0.0;
+      const double w = context.kernel.W(r.norm()) * p.volume[f];
       walls.fluid[k] = f;
       walls.weight[k] = w;
       ++k;
