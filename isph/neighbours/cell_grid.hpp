@@ -34,6 +34,7 @@ class CellGrid {
 
   const std::array<long, dim> &cells() const { return cells_; }
   double cell_size(int d) const { return cell_size_[d]; }
+  double origin(int d) const { return origin_[d]; }
   bool periodic(int d) const { return periodic_[d]; }
   /// Number of distinct keys (keys are in [0, key_count)).
   std::uint64_t key_count() const { return max_key_; }

@@ -43,6 +43,33 @@ class CellIndex {
     const std::uint64_t k = grid.key_of_cell(c);
     for (std::uint64_t s = cell_begin_[k]; s < cell_begin_[k + 1]; ++s) f(order_[s]);
   }
+  /// Calls f(j) for every particle in the cells that overlap the box x ± radius (each cell once, also
+  /// where a periodic direction has fewer cells than the box spans): a superset of the particles
+  /// within `radius` of x, whatever the radius against the cell size.
+  template <typename F>
+  void for_each_within(const CellGrid<dim> &grid, const Vec<dim> &x, double radius, F &&f) const {
+    std::array<long, dim> lo, count, c;
+    const std::array<long, dim> centre = grid.cell_of(x);
+    for (int d = 0; d < dim; ++d) {
+      // from the cell of x, as many cells either way as the radius reaches past its faces
+      double offset = x[d] - grid.origin(d) - static_cast<double>(centre[d]) * grid.cell_size(d);
+      if (grid.periodic(d) && (offset < 0.0 || offset > grid.cell_size(d)))  // x is an image of the box's point
+        offset = grid.wrap(x)[d] - grid.origin(d) - static_cast<double>(centre[d]) * grid.cell_size(d);
+      const long below = static_cast<long>(std::ceil((radius - offset) / grid.cell_size(d)));
+      const long above = static_cast<long>(std::ceil((radius - (grid.cell_size(d) - offset)) / grid.cell_size(d)));
+      lo[d] = centre[d] - std::max(0L, below);
+      count[d] = std::max(0L, below) + std::max(0L, above) + 1;
+      if (grid.periodic(d)) count[d] = std::min(count[d], grid.cells()[d]);
+    }
+    if constexpr (dim == 2) {
+      for (c[1] = lo[1]; c[1] < lo[1] + count[1]; ++c[1])
+        for (c[0] = lo[0]; c[0] < lo[0] + count[0]; ++c[0]) for_each_in_cell(grid, c, f);
+    } else {
+      for (c[2] = lo[2]; c[2] < lo[2] + count[2]; ++c[2])
+        for (c[1] = lo[1]; c[1] < lo[1] + count[1]; ++c[1])
+          for (c[0] = lo[0]; c[0] < lo[0] + count[0]; ++c[0]) for_each_in_cell(grid, c, f);
+    }
+  }
   /// Calls f(j) for every particle in the 3^D cells around the cell of x: with cells at least the
   /// kernel support wide, a superset of the particles within the support of x.
   template <typename F>

@@ -3,66 +3,85 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace isph {
-
-namespace {
-
-/// Offsets of the 3^dim neighbouring cells.
-template <int dim>
-std::vector<std::array<long, dim>> stencil() {
-  std::vector<std::array<long, dim>> s;
-  if constexpr (dim == 2) {
-    for (long dy = -1; dy <= 1; ++dy)
-      for (long dx = -1; dx <= 1; ++dx) s.push_back({dx, dy});
-  } else {
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) s.push_back({dx, dy, dz});
-  }
-  return s;
-}
-
-}  // namespace
 
 template <int dim>
 void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
                                const std::vector<std::uint8_t> &wanted, double radius,
                                const std::vector<std::uint8_t> *candidate) {
-  const std::size_t n = position.size();
   cells_.build(grid, position, candidate);  // the cells hold the candidates only
-  const auto cells_around = stencil<dim>();
-  const double r2 = radius * radius;
-  auto visit = [&](std::size_t i, auto &&emit) {
-    for (const auto &offset : cells_around) {
-      std::array<long, dim> c = cells_.cell(i);
-      for (int d = 0; d < dim; ++d) c[d] += offset[d];
-      cells_.for_each_in_cell(grid, c, [&](std::uint32_t j) {
-        if (j == i) return;
-        if (grid.displacement(position[i], position[j]).squaredNorm() < r2) emit(j);
-      });
-    }
-  };
+  assemble(grid, position, wanted, radius, false, [](std::size_t) { return true; });
+  built_at_ = position;
+}
 
+template <int dim>
+bool NeighbourList<dim>::refresh(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
+                                 const std::vector<std::uint8_t> &wanted, double radius,
+                                 const std::vector<std::uint8_t> *candidate, const std::vector<std::uint8_t> &moved,
+                                 double reach, std::size_t at_most) {
+  const std::size_t n = position.size();
+  if (built_at_.size() != n) throw std::logic_error("NeighbourList::refresh: the particles changed since the build");
+  cells_.build(grid, position, candidate);
+  renew_.assign(moved.begin(), moved.end());
+  const double reach2 = reach * reach;
+  if (reach > 0.0)
+    for (std::size_t j = 0; j < n; ++j)
+      if (moved[j] && (!candidate || (*candidate)[j]))
+        cells_.for_each_within(grid, position[j], reach, [&](std::uint32_t k) {
+          if (grid.displacement(position[j], position[k]).squaredNorm() < reach2) renew_[k] = 1;
+        });
+  std::size_t renewed = 0;
+  for (std::size_t i = 0; i < n; ++i) renewed += wanted[i] && renew_[i];
+  if (renewed > at_most) return false;
+  assemble(grid, position, wanted, radius, true, [&](std::size_t i) { return renew_[i] != 0; });
+  return true;
+}
+
+template <int dim>
+template <typename Renew>
+void NeighbourList<dim>::assemble(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
+                                  const std::vector<std::uint8_t> &wanted, double radius, bool keep_blocks,
+                                  Renew &&renew) {
+  const std::size_t n = position.size();
+  const double r2 = radius * radius;
   // One distance pass: each block of particles collects its lists in its own buffer (kept between
   // builds), then the blocks are copied in order to the prefix-summed offsets. Counting first and
-  // filling in a second pass measured every distance twice.
+  // filling in a second pass measured every distance twice. With `keep_blocks` (the same particles
+  // as the last build) a block with no list to renew keeps its buffer as it is.
   constexpr std::size_t block = 256;
   const std::size_t blocks = (n + block - 1) / block;
   if (block_lists_.size() < blocks) block_lists_.resize(blocks);
+  offsets_.swap(old_offsets_);  // the kept lists are read from the old arrays
+  indices_.swap(old_indices_);
   offsets_.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t first_i = b * block, last_i = std::min(n, (b + 1) * block);
+    bool any = !keep_blocks;
+    for (std::size_t i = first_i; i < last_i && !any; ++i) any = wanted[i] && renew(i);
+    if (!any) {
+      for (std::size_t i = first_i; i < last_i; ++i) offsets_[i + 1] = old_offsets_[i + 1] - old_offsets_[i];
+      continue;
+    }
     std::vector<std::uint32_t> list;  // a local header: the blocks' headers share cache lines
     list.swap(block_lists_[b]);
     list.clear();
-    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+    for (std::size_t i = first_i; i < last_i; ++i) {
       if (!wanted[i]) continue;
       const std::size_t first = list.size();
-      visit(i, [&](std::uint32_t j) { list.push_back(j); });
-      // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
-      // support add nothing), which keeps restarts bit-identical.
-      std::sort(list.begin() + static_cast<std::ptrdiff_t>(first), list.end());
+      if (renew(i)) {
+        cells_.for_each_within(grid, position[i], radius, [&](std::uint32_t j) {
+          if (j != i && grid.displacement(position[i], position[j]).squaredNorm() < r2) list.push_back(j);
+        });
+        // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
+        // support add nothing), which keeps restarts bit-identical.
+        std::sort(list.begin() + static_cast<std::ptrdiff_t>(first), list.end());
+      } else {
+        list.insert(list.end(), old_indices_.begin() + static_cast<std::ptrdiff_t>(old_offsets_[i]),
+                    old_indices_.begin() + static_cast<std::ptrdiff_t>(old_offsets_[i + 1]));
+      }
       offsets_[i + 1] = list.size() - first;
     }
     block_lists_[b].swap(list);
@@ -72,7 +91,6 @@ void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < blocks; ++b)
     std::copy(block_lists_[b].begin(), block_lists_[b].end(), indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[b * block]));
-  built_at_ = position;
 }
 
 template <int dim>
@@ -83,6 +101,20 @@ double NeighbourList<dim>::max_displacement(const CellGrid<dim> &grid, const std
   for (std::size_t i = 0; i < position.size(); ++i)
     m2 = std::max(m2, grid.displacement(built_at_[i], position[i]).squaredNorm());
   return std::sqrt(m2);
+}
+
+template <int dim>
+std::size_t NeighbourList<dim>::mark_moved(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
+                                           double limit, std::vector<std::uint8_t> &moved) const {
+  const std::size_t n = position.size();
+  const double limit2 = limit * limit;
+  std::size_t count = 0;
+#pragma omp parallel for reduction(+ : count) schedule(static) if (n >= parallel_threshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!moved[i] && grid.displacement(built_at_[i], position[i]).squaredNorm() >= limit2) moved[i] = 1;
+    count += moved[i];
+  }
+  return count;
 }
 
 template class NeighbourList<2>;

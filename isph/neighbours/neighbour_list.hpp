@@ -2,7 +2,9 @@
 // The neighbour list: built from the cell grid by a counting sort of the particles by cell key,
 // stored in CSR form (offsets + indices) and reused by every pair loop of a step. The search radius
 // is the kernel support plus a skin, so the list stays valid until some particle has moved half the
-// skin (Verlet list); pair loops skip pairs beyond the support through the kernel itself.
+// skin (Verlet list); pair loops skip pairs beyond the support through the kernel itself. Between
+// builds, `refresh` renews only the lists near particles that moved that far (docs/performance.md,
+// "Partial refreshes of the lists").
 //
 // Neighbours of i are listed in ascending index order, whatever the thread count and whenever the
 // list was built, so every pair sum is reproducible bit for bit.
@@ -17,9 +19,18 @@ template <int dim>
 class NeighbourList {
  public:
   /// Lists, for every particle with `wanted[i]`, all particles within `radius` (self excluded) —
-  /// only those with `candidate[j]` if a candidate mask is given.
+  /// only those with `candidate[j]` if a candidate mask is given. The positions are those the
+  /// displacements are measured from until the next build.
   void build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position, const std::vector<std::uint8_t> &wanted,
              double radius, const std::vector<std::uint8_t> *candidate = nullptr);
+
+  /// Lists anew, at the current positions and within `radius`, the particles with `wanted[i]` that
+  /// are `moved` or within `reach` of a moved candidate; the other lists are kept. The particles are
+  /// those of the last build, whose positions stay the reference of the displacements. Changes
+  /// nothing and returns false if more than `at_most` lists would be renewed.
+  bool refresh(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position, const std::vector<std::uint8_t> &wanted,
+               double radius, const std::vector<std::uint8_t> *candidate, const std::vector<std::uint8_t> &moved,
+               double reach, std::size_t at_most);
 
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t pairs() const { return indices_.size(); }
@@ -33,11 +44,22 @@ class NeighbourList {
 
   /// Largest displacement since the build, for the skin test.
   double max_displacement(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position) const;
+  /// Sets moved[i] (never clears it) for every particle at least `limit` from its position at the
+  /// build; returns how many are set. `moved` has one entry per particle.
+  std::size_t mark_moved(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position, double limit,
+                         std::vector<std::uint8_t> &moved) const;
 
  private:
-  std::vector<std::uint64_t> offsets_;
-  std::vector<std::uint32_t> indices_;
+  /// Writes each block's lists to its buffer — `renew(i)` says whose are searched anew, the others
+  /// are copied — then joins the blocks in order.
+  template <typename Renew>
+  void assemble(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position, const std::vector<std::uint8_t> &wanted,
+                double radius, bool keep_blocks, Renew &&renew);
+
+  std::vector<std::uint64_t> offsets_, old_offsets_;
+  std::vector<std::uint32_t> indices_, old_indices_;
   std::vector<Vec<dim>> built_at_;
+  std::vector<std::uint8_t> renew_;
   CellIndex<dim> cells_;  ///< kept between builds (no reallocation, no page faults per step)
   std::vector<std::vector<std::uint32_t>> block_lists_;  ///< each block's lists during a build, kept too
 };

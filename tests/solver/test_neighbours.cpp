@@ -1,10 +1,14 @@
-// The cell-list neighbour search against brute force, with and without periodicity.
+// The cell-list neighbour search against brute force, with and without periodicity, and the
+// Verlet upkeep (partial refreshes between full builds) against the pairs it must never miss.
+#include <iostream>
 #include <random>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include "isph/neighbours/neighbour_list.hpp"
+#include "isph/neighbours/neighbour_search.hpp"
+#include "solver_fixture.hpp"
 
 namespace isph {
 namespace {
@@ -56,6 +60,120 @@ TEST(NeighbourList, CellOrderFollowsTheMortonKey) {
   list.build(grid, x, std::vector<std::uint8_t>(x.size(), 1), 0.1);
   const auto &order = list.cell_order();
   for (std::size_t k = 1; k < order.size(); ++k) EXPECT_LE(grid.key(x[order[k - 1]]), grid.key(x[order[k]]));
+}
+
+// Cells overlapping the box x ± r, for radii from below a cell to several cells, also where a
+// periodic direction is only three cells long (the box then spans every cell once).
+TEST(CellIndex, ForEachWithinFindsEveryParticleInTheRadiusOnce) {
+  const Box<2> box{Vec2(-1.0, 0.0), Vec2(2.0, 1.5)};
+  for (const bool periodic : {false, true}) {
+    const CellGrid<2> grid(box, periodic ? 1.0 : 0.17, {periodic, false});
+    const std::vector<Vec2> x = random_points(800, box, 5);
+    CellIndex<2> cells;
+    cells.build(grid, x);
+    for (const double radius : {0.05, 0.17, 0.3, 1.2, 1.6}) {
+      for (std::size_t i = 0; i < x.size(); i += 7) {
+        std::vector<std::uint32_t> seen;
+        cells.for_each_within(grid, x[i], radius, [&](std::uint32_t j) { seen.push_back(j); });
+        std::sort(seen.begin(), seen.end());
+        EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end()) << "a cell visited twice";
+        for (std::size_t j = 0; j < x.size(); ++j) {
+          if (grid.displacement(x[i], x[j]).norm() >= radius) continue;
+          EXPECT_TRUE(std::binary_search(seen.begin(), seen.end(), static_cast<std::uint32_t>(j)))
+              << "periodic " << periodic << " radius " << radius << ": " << j << " near " << i;
+        }
+      }
+    }
+  }
+}
+
+// The invariant of the Verlet upkeep (neighbour_search.hpp): after every update each list holds,
+// in ascending order, every particle within the kernel support. The water shears (alternate
+// columns slide up and down, so neighbours approach each other by up to a skin before a full build
+// is due) while kicks of several times half the skin hit a few particles every few updates, as a
+// free overfall's fast particles do: both kinds of update, partial refreshes and full builds, run.
+TEST(NeighbourSearch, RefreshesKeepEveryPairWithinTheSupport) {
+  const double d = 0.02;
+  testing_support::SolverRun run(testing_support::tank_case(0.6, 0.3, d));
+  const StepContext<2> context(run.c);
+  ParticleSet<2> p = run.particles();
+  NeighbourSearch<2> search;
+  search.update(context, p, false);
+  const double support = context.kernel.support(), skin = context.search_radius - support;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<double> slide(p.size());  // columns at 0.01–0.05 skins per update, alternately up and down
+  std::vector<std::size_t> fluid;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const long column = std::lround(p.position[i].x() / d);
+    const double speed = 0.01 + 0.04 * std::fmod(0.618 * static_cast<double>(column), 1.0);
+    slide[i] = (column % 2 ? speed : -speed) * skin;
+    if (p.kind[i] == ParticleKind::fluid) fluid.push_back(i);
+  }
+  int refreshes = 0, builds = 0;
+  for (int update = 0; update < 150; ++update) {
+    for (const std::size_t i : fluid) p.position[i].y() += slide[i];
+    if (update % 3 == 1)
+      for (int kick = 0; kick < 2; ++kick) p.position[fluid[rng() % fluid.size()]] += 1.5 * skin * Vec2(unit(rng), unit(rng));
+    for (const std::size_t i : fluid) p.position[i] = p.position[i].cwiseMax(Vec2(0.0, 0.0)).cwiseMin(Vec2(0.6, 0.3));
+    const auto u = search.update(context, p, false);
+    refreshes += u.refreshed;
+    builds += u.rebuilt && !u.refreshed;
+    const NeighbourList<2> &list = search.all();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != ParticleKind::fluid && !is_boundary(p.kind[i])) continue;
+      const std::vector<std::uint32_t> got(list.begin(i), list.end(i));
+      ASSERT_TRUE(std::adjacent_find(got.begin(), got.end(), std::greater_equal<>()) == got.end())
+          << "not strictly ascending: particle " << i;
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        if (j == i || (p.kind[j] != ParticleKind::fluid && !is_boundary(p.kind[j]))) continue;
+        if (context.grid.displacement(p.position[i], p.position[j]).norm() >= support) continue;
+        ASSERT_TRUE(std::binary_search(got.begin(), got.end(), static_cast<std::uint32_t>(j)))
+            << "update " << update << ": " << j << " within the support of " << i << " is not listed";
+      }
+    }
+  }
+  EXPECT_GT(refreshes, 40);
+  EXPECT_GT(builds, 3);
+  std::cout << refreshes << " refreshes, " << builds << " builds\n";
+}
+
+// The case the renewal radius (support + 2 skins) is for: a list renewed because a moved particle
+// came near, kept afterwards, must still hold a neighbour that was nearly two skins beyond the
+// support at the renewal and then closed in while neither moved half a skin from where it was at
+// the build. Three particles above the water: i, j just inside i's search radius, and k, which a
+// kick marks as moved next to i and then takes far away.
+TEST(NeighbourSearch, ARenewedListHoldsPairsClosingInByTwoSkins) {
+  testing_support::SolverRun run(testing_support::tank_case(0.6, 0.3, 0.02));
+  const StepContext<2> context(run.c);
+  ParticleSet<2> p = run.particles();
+  const double support = context.kernel.support(), skin = context.search_radius - support;
+  std::vector<std::size_t> fluid;
+  for (std::size_t n = 0; n < p.size(); ++n)
+    if (p.kind[n] == ParticleKind::fluid) fluid.push_back(n);
+  const std::size_t i = fluid[0], j = fluid[1], k = fluid[2];
+  const Vec2 at_i(0.3, 0.6), ex(1.0, 0.0);
+  p.position[i] = at_i;
+  p.position[j] = at_i + (support + 0.95 * skin) * ex;
+  p.position[k] = at_i - 0.9 * support * ex;
+  NeighbourSearch<2> search;
+  search.update(context, p, false);
+  auto listed = [&](std::size_t a, std::size_t b) {
+    return std::binary_search(search.all().begin(a), search.all().end(a), static_cast<std::uint32_t>(b));
+  };
+  // Apart by 0.98 skin, each just under half a skin from the build; k kicked: i's list is renewed.
+  p.position[i] -= 0.49 * skin * ex;
+  p.position[j] += 0.49 * skin * ex;
+  p.position[k] += 0.6 * skin * Vec2(0.0, -1.0);
+  ASSERT_TRUE(search.update(context, p, false).refreshed);
+  // Together by 1.96 skin: within the support now, and nothing near i has moved.
+  p.position[i] += 0.98 * skin * ex;
+  p.position[j] -= 0.98 * skin * ex;
+  p.position[k] = Vec2(0.05, 0.75);
+  ASSERT_LT((p.position[j] - p.position[i]).norm(), support);
+  ASSERT_TRUE(search.update(context, p, false).refreshed);
+  EXPECT_TRUE(listed(i, j));
+  EXPECT_TRUE(listed(j, i));
 }
 
 TEST(CellGrid, PeriodicDisplacementAndWrap) {
