@@ -34,6 +34,7 @@
 #include "isph/ppe/bicgstab.hpp"
 #include "isph/ppe/boomeramg.hpp"
 #include "isph/ppe/linear_solver.hpp"
+#include "isph/ppe/row_blocks.hpp"
 
 namespace isph {
 
@@ -110,7 +111,7 @@ double diagonal_of(const CsrMatrix &M, int r) {
 void fill_in_order(const CsrMatrix &A, const RowMap &map, const CsrMatrix &setup, const std::vector<int> &offsets,
                    HYPRE_Int *columns, HYPRE_Complex *values) {
   const int rows = static_cast<int>(offsets.size()) - 1;
-#pragma omp parallel for schedule(static) if (rows >= 20000)
+#pragma omp parallel for schedule(static) if (rows >= row_blocks::parallel_rows)
   for (int s = 0; s < rows; ++s) {
     const int r = map.source(s);
     int k = offsets[s];
@@ -461,12 +462,15 @@ class HypreAmgSolver final : public LinearSolver {
   }
 
   /// Where A's rows sit in the hierarchy; none if some row is new to it.
-  std::optional<RowMap> match_rows(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids) const {
+  std::optional<RowMap> match_rows(const CsrMatrix &A, const std::vector<std::uint64_t> *row_ids) {
     if (!row_ids || setup_ids_.empty()) return A.rows == rows_ ? std::optional<RowMap>(RowMap{}) : std::nullopt;
     if (row_ids->size() != static_cast<std::size_t>(A.rows))
       throw std::logic_error("hypre solver: one global id per row expected");
     if (A.rows > rows_) return std::nullopt;
     if (A.rows == rows_ && *row_ids == setup_ids_) return RowMap{};
+    // The rows change only when particles enter or leave: between two exchanges every solve has
+    // the rows of the last.
+    if (!matched_ids_.empty() && *row_ids == matched_ids_) return matched_;
     RowMap map;
     map.identity = false;
     map.to_setup.resize(A.rows);
@@ -478,6 +482,8 @@ class HypreAmgSolver final : public LinearSolver {
       map.to_setup[r] = it->second;
       map.from_setup[it->second] = r;
     }
+    matched_ids_ = *row_ids;
+    matched_ = map;
     return map;
   }
 
@@ -490,6 +496,7 @@ class HypreAmgSolver final : public LinearSolver {
     setup_matrix_ = A;
     setup_ids_.clear();
     setup_order_.clear();
+    matched_ids_.clear();
     if (row_ids && row_ids->size() == static_cast<std::size_t>(A.rows)) {
       setup_ids_ = *row_ids;
       setup_order_.reserve(A.rows);
@@ -516,6 +523,8 @@ class HypreAmgSolver final : public LinearSolver {
   CsrMatrix setup_matrix_;
   std::vector<std::uint64_t> setup_ids_;                    ///< the global id of each hierarchy row
   std::vector<std::pair<std::uint64_t, int>> setup_order_;  ///< (id, hierarchy row), by id
+  std::vector<std::uint64_t> matched_ids_;                  ///< the rows of the last map to the hierarchy
+  RowMap matched_;
   int rows_ = -1;
   bool rebuild_ = true;
   int iterations_after_rebuild_ = 1;

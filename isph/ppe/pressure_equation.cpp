@@ -60,8 +60,7 @@ void PressureEquation<dim>::assemble(const StepView<dim> &v) {
       threads = omp_get_num_threads();
 #endif
       if (buffers_.size() < static_cast<std::size_t>(threads)) buffers_.resize(threads);
-      block_first.resize(threads + 1);
-      for (int t = 0; t <= threads; ++t) block_first[t] = static_cast<int>(static_cast<long>(rows) * t / threads);
+      split_by_work(v, threads, block_first);
     }
     int thread = 0;
 #ifdef _OPENMP
@@ -79,6 +78,27 @@ void PressureEquation<dim>::assemble(const StepView<dim> &v) {
     concatenate(block_first, thread, buffer);
   }
   pin_floating_components(v);
+}
+
+/// Blocks of rows with about equal work, a row costing its neighbours (a free-surface row one):
+/// equal row counts left one thread with 60 % of the work where the surface rows sit in one half.
+template <int dim>
+void PressureEquation<dim>::split_by_work(const StepView<dim> &v, int threads, std::vector<int> &block_first) const {
+  const int rows = static_cast<int>(particle_of_row_.size());
+  const NeighbourList<dim> &list = v.neighbours.all();
+  auto work = [&](int row) {
+    const std::uint32_t i = particle_of_row_[row];
+    return v.state.surface.has_equation(i) ? 1 + list.count(i) : 1;
+  };
+  std::size_t total = 0;
+  for (int row = 0; row < rows; ++row) total += work(row);
+  block_first.assign(threads + 1, rows);
+  block_first[0] = 0;
+  std::size_t done = 0;
+  for (int row = 0, t = 1; row < rows && t < threads; ++row) {
+    done += work(row);
+    while (t < threads && done * threads >= total * t) block_first[t++] = row + 1;
+  }
 }
 
 template <int dim>

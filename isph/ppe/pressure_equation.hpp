@@ -102,6 +102,7 @@ class PressureEquation {
   };
 
   void number_rows(const ParticleSet<dim> &particles);
+  void split_by_work(const StepView<dim> &view, int threads, std::vector<int> &block_first) const;
   void assemble_block(const StepView<dim> &view, int first, int last, RowBuffer &buffer);
   void assemble_interior_row(const StepView<dim> &view, int row, RowBuffer &buffer);
   void make_identity_row(int row, double pressure, RowBuffer &buffer);
