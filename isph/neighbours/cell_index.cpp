@@ -4,22 +4,25 @@ namespace isph {
 
 template <int dim>
 void CellIndex<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
-                           const std::vector<std::uint8_t> *member) {
+                           const std::vector<std::uint8_t> *member, bool others_follow) {
   const std::size_t n = position.size();
-  const std::uint64_t keys = grid.key_count(), buckets = member ? 2 * keys : keys;
+  const std::uint64_t keys = grid.key_count(), buckets = member && others_follow ? 2 * keys : keys;
+  constexpr std::uint64_t left_out = ~std::uint64_t(0);
   key_.resize(n);
-  cell_.resize(n);
 #pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
-    cell_[i] = grid.cell_of(position[i]);
-    key_[i] = grid.key_of_cell(cell_[i]) + (member && !(*member)[i] ? keys : 0);
+    const bool in = !member || (*member)[i];
+    key_[i] = in ? grid.key(position[i]) : others_follow ? grid.key(position[i]) + keys : left_out;
   }
   cell_begin_.assign(buckets + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_begin_[key_[i] + 1];
+  std::size_t listed = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (key_[i] != left_out) ++cell_begin_[key_[i] + 1], ++listed;
   for (std::size_t k = 0; k < buckets; ++k) cell_begin_[k + 1] += cell_begin_[k];
-  order_.resize(n);
+  order_.resize(listed);
   fill_.assign(cell_begin_.begin(), cell_begin_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[fill_[key_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    if (key_[i] != left_out) order_[fill_[key_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 template class CellIndex<2>;

@@ -22,12 +22,11 @@ template <int dim>
 class CellIndex {
  public:
   /// With `member`, only the particles it marks are found by the queries; the others follow them in
-  /// `order()` (by cell key too), so a re-sort groups them at the end and no query steps over them.
+  /// `order()` (by cell key too), so a re-sort groups them at the end and no query steps over them —
+  /// or, without `others_follow`, are left out of `order()` (an index for queries only).
   void build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
-             const std::vector<std::uint8_t> *member = nullptr);
+             const std::vector<std::uint8_t> *member = nullptr, bool others_follow = true);
 
-  /// Cell indices of particle i at the build.
-  const std::array<long, dim> &cell(std::size_t i) const { return cell_[i]; }
   /// The particle order by cell key (stable): the permutation a physical re-sort applies.
   const std::vector<std::uint32_t> &order() const { return order_; }
   /// Calls f(j) for every particle j in the cell with the given indices (none if outside a
@@ -84,7 +83,6 @@ class CellIndex {
 
  private:
   std::vector<std::uint64_t> key_, cell_begin_, fill_;
-  std::vector<std::array<long, dim>> cell_;
   std::vector<std::uint32_t> order_;
 };
 

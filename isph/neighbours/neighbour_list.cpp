@@ -11,7 +11,7 @@ template <int dim>
 void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
                                const std::vector<std::uint8_t> &wanted, double radius,
                                const std::vector<std::uint8_t> *candidate) {
-  cells_.build(grid, position, candidate);  // the cells hold the candidates only
+  cells_.build(grid, position, candidate, false);
   assemble(grid, position, wanted, radius, false, [](std::size_t) { return true; });
   built_at_ = position;
 }
@@ -23,15 +23,18 @@ bool NeighbourList<dim>::refresh(const CellGrid<dim> &grid, const std::vector<Ve
                                  double reach, std::size_t at_most) {
   const std::size_t n = position.size();
   if (built_at_.size() != n) throw std::logic_error("NeighbourList::refresh: the particles changed since the build");
-  cells_.build(grid, position, candidate);
+  cells_.build(grid, position, candidate, false);
   renew_.assign(moved.begin(), moved.end());
   const double reach2 = reach * reach;
-  if (reach > 0.0)
+  // The marks only ever go from 0 to 1, so racing threads agree (relaxed atomic stores).
+  if (reach > 0.0) {
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
     for (std::size_t j = 0; j < n; ++j)
       if (moved[j] && (!candidate || (*candidate)[j]))
         cells_.for_each_within(grid, position[j], reach, [&](std::uint32_t k) {
-          if (grid.displacement(position[j], position[k]).squaredNorm() < reach2) renew_[k] = 1;
+          if (grid.displacement(position[j], position[k]).squaredNorm() < reach2) __atomic_store_n(&renew_[k], 1, __ATOMIC_RELAXED);
         });
+  }
   std::size_t renewed = 0;
   for (std::size_t i = 0; i < n; ++i) renewed += wanted[i] && renew_[i];
   if (renewed > at_most) return false;

@@ -38,10 +38,6 @@ class NeighbourList {
   const std::uint32_t *end(std::size_t i) const { return indices_.data() + offsets_[i + 1]; }
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
 
-  /// The particle order by cell key (stable), the candidates first: the permutation a physical
-  /// re-sort applies (it moves particles that are no one's neighbour, the skeleton, to the end).
-  const std::vector<std::uint32_t> &cell_order() const { return cells_.order(); }
-
   /// Largest displacement since the build, for the skin test.
   double max_displacement(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position) const;
   /// Sets moved[i] (never clears it) for every particle at least `limit` from its position at the
@@ -60,7 +56,7 @@ class NeighbourList {
   std::vector<std::uint32_t> indices_, old_indices_;
   std::vector<Vec<dim>> built_at_;
   std::vector<std::uint8_t> renew_;
-  CellIndex<dim> cells_;  ///< kept between builds (no reallocation, no page faults per step)
+  CellIndex<dim> cells_;  ///< the candidates only; kept between builds (no reallocation, no page faults per step)
   std::vector<std::vector<std::uint32_t>> block_lists_;  ///< each block's lists during a build, kept too
 };
 

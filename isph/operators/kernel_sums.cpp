@@ -29,18 +29,29 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
   const std::vector<Vec<dim>> *u = velocity ? &velocity->u : nullptr;
   const WallState<dim> *walls = velocity ? &velocity->walls : nullptr;
   const bool weighted = with_viscous && velocity->phi_weighted;
-  sums.shepard.assign(n, 0.0);
-  sums.correction.assign(n, Tensor<dim>::Identity());
-  sums.lambda_min.assign(n, 1.0);
-  sums.normal.assign(n, Vec<dim>::Zero());
-  sums.neighbour_count.assign(n, 0);
-  if constexpr (with_divergence) sums.divergence.assign(n, 0.0);
+  // Every entry is written in the loop (the defaults for particles other than fluid): filled
+  // beforehand, on one thread, the arrays cost as much as a tenth of the pass.
+  sums.shepard.resize(n);
+  sums.correction.resize(n);
+  sums.lambda_min.resize(n);
+  sums.normal.resize(n);
+  sums.neighbour_count.resize(n);
+  if constexpr (with_divergence) sums.divergence.resize(n);
   else sums.divergence.clear();
-  if constexpr (with_viscous) sums.viscous.assign(n, Vec<dim>::Zero());
+  if constexpr (with_viscous) sums.viscous.resize(n);
   else sums.viscous.clear();
 #pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::fluid) continue;
+    if (p.kind[i] != ParticleKind::fluid) {
+      sums.shepard[i] = 0.0;
+      sums.correction[i] = Tensor<dim>::Identity();
+      sums.lambda_min[i] = 1.0;
+      sums.normal[i] = Vec<dim>::Zero();
+      sums.neighbour_count[i] = 0;
+      if constexpr (with_divergence) sums.divergence[i] = 0.0;
+      if constexpr (with_viscous) sums.viscous[i] = Vec<dim>::Zero();
+      continue;
+    }
     double gamma = V[i] * kernel.W(0.0);
     Tensor<dim> B = Tensor<dim>::Zero();
     Vec<dim> inward = Vec<dim>::Zero();

@@ -43,23 +43,35 @@ void expect_matches_brute_force(bool periodic) {
     EXPECT_EQ(std::set<std::uint32_t>(got.begin(), got.end()), expected) << "particle " << i;
     EXPECT_EQ(got.size(), expected.size());
   }
-  // The cell order is a permutation.
-  std::vector<std::uint32_t> order = list.cell_order();
-  std::sort(order.begin(), order.end());
-  for (std::size_t k = 0; k < order.size(); ++k) ASSERT_EQ(order[k], k);
 }
 
 TEST(NeighbourList, MatchesBruteForce) { expect_matches_brute_force(false); }
 TEST(NeighbourList, MatchesBruteForceWhenPeriodic) { expect_matches_brute_force(true); }
 
-TEST(NeighbourList, CellOrderFollowsTheMortonKey) {
+// The order of a re-sort: by Morton key, the members first (then the others, by key too), a
+// permutation; an index for queries only leaves the others out.
+TEST(CellIndex, OrderFollowsTheMortonKeyMembersFirst) {
   const Box<2> box{Vec2(0, 0), Vec2(1, 1)};
   const CellGrid<2> grid(box, 0.1, {false, false});
   const std::vector<Vec2> x = random_points(400, box, 11);
-  NeighbourList<2> list;
-  list.build(grid, x, std::vector<std::uint8_t>(x.size(), 1), 0.1);
-  const auto &order = list.cell_order();
-  for (std::size_t k = 1; k < order.size(); ++k) EXPECT_LE(grid.key(x[order[k - 1]]), grid.key(x[order[k]]));
+  std::vector<std::uint8_t> member(x.size(), 1);
+  for (std::size_t i = 0; i < x.size(); i += 3) member[i] = 0;
+  CellIndex<2> cells;
+  cells.build(grid, x, &member);
+  std::vector<std::uint32_t> order = cells.order();
+  const std::vector<std::uint32_t> resort = order;
+  ASSERT_EQ(order.size(), x.size());
+  const std::size_t members = static_cast<std::size_t>(std::count(member.begin(), member.end(), 1));
+  for (std::size_t k = 0; k < order.size(); ++k) EXPECT_EQ(member[order[k]], k < members ? 1 : 0) << k;
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    if (k == members) continue;  // from the last member to the first other
+    EXPECT_LE(grid.key(x[order[k - 1]]), grid.key(x[order[k]]));
+  }
+  std::sort(order.begin(), order.end());
+  for (std::size_t k = 0; k < order.size(); ++k) ASSERT_EQ(order[k], k);
+  cells.build(grid, x, &member, false);
+  ASSERT_EQ(cells.order().size(), members);
+  for (std::size_t k = 0; k < members; ++k) EXPECT_EQ(cells.order()[k], resort[k]);
 }
 
 // Cells overlapping the box x ± r, for radii from below a cell to several cells, also where a
