@@ -36,8 +36,9 @@ void extrapolate_to_walls(const StepContext<dim> &context, const NeighbourList<d
     Vec<dim> offset = Vec<dim>::Zero(), u_extrapolated = Vec<dim>::Zero(), u_kin = Vec<dim>::Zero();
     for (const std::uint32_t *q = neighbours.begin(b); q != neighbours.end(b); ++q) {
       const std::uint32_t f = *q;
-      if (!is_fluid_within(b, f)) continue;
+      if (p.kind[f] != ParticleKind::fluid) continue;
       const Vec<dim> r = context.grid.displacement(x[b], x[f]);
+      if (r.squaredNorm() >= support * support) continue;  // as is_fluid_within
       const double w = context.kernel.W(r.norm()) * p.volume[f];
       walls.fluid[k] = f;
       walls.weight[k] = w;

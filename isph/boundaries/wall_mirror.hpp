@@ -31,8 +31,11 @@ void add_mirror_images(const StepContext<dim> &context, const NeighbourList<dim>
     if (d < support) inward += p.volume[j] * context.kernel.F_over_r(d) * r;
   };
   add_image(static_cast<std::uint32_t>(i));
+  // Only the neighbours within the support: at a convex corner the image of one beyond it can come
+  // nearer, and which of those a list holds depends on when it was built.
   for (const std::uint32_t *q = neighbours.begin(i); q != neighbours.end(i); ++q)
-    if (p.kind[*q] == ParticleKind::fluid) add_image(*q);
+    if (p.kind[*q] == ParticleKind::fluid && context.grid.displacement(x[i], x[*q]).squaredNorm() < support * support)
+      add_image(*q);
 }
 
 }  // namespace isph

@@ -33,22 +33,18 @@ class CellIndex {
   /// non-periodic grid; wrapped in periodic directions), in ascending position of `order()`.
   template <typename F>
   void for_each_in_cell(const CellGrid<dim> &grid, std::array<long, dim> c, F &&f) const {
-    for (int d = 0; d < dim; ++d) {
-      if (grid.periodic(d))
-        c[d] = ((c[d] % grid.cells()[d]) + grid.cells()[d]) % grid.cells()[d];
-      else if (c[d] < 0 || c[d] >= grid.cells()[d])
-        return;
-    }
-    const std::uint64_t k = grid.key_of_cell(c);
-    for (std::uint64_t s = cell_begin_[k]; s < cell_begin_[k + 1]; ++s) f(order_[s]);
+    if (into_grid(grid, c)) for_each_in_key(grid.key_of_cell(c), f);
   }
   /// Calls f(j) for every particle in the cells that overlap the box x ± radius (each cell once, also
   /// where a periodic direction has fewer cells than the box spans): a superset of the particles
-  /// within `radius` of x, whatever the radius against the cell size.
+  /// within `radius` of x, whatever the radius against the cell size. The cells come in ascending
+  /// key order (up to 64 of them), so after a re-sort by key the particles come nearly in ascending
+  /// index.
   template <typename F>
   void for_each_within(const CellGrid<dim> &grid, const Vec<dim> &x, double radius, F &&f) const {
     std::array<long, dim> lo, count, c;
     const std::array<long, dim> centre = grid.cell_of(x);
+    long cells = 1;
     for (int d = 0; d < dim; ++d) {
       // from the cell of x, as many cells either way as the radius reaches past its faces
       double offset = x[d] - grid.origin(d) - static_cast<double>(centre[d]) * grid.cell_size(d);
@@ -59,15 +55,28 @@ class CellIndex {
       lo[d] = centre[d] - std::max(0L, below);
       count[d] = std::max(0L, below) + std::max(0L, above) + 1;
       if (grid.periodic(d)) count[d] = std::min(count[d], grid.cells()[d]);
+      cells *= count[d];
     }
+    constexpr long most = 64;
+    std::array<std::uint64_t, most> keys;
+    int listed = 0;
+    auto visit = [&](std::array<long, dim> cell) {
+      if (!into_grid(grid, cell)) return;
+      if (cells > most) return for_each_in_key(grid.key_of_cell(cell), f);
+      const std::uint64_t k = grid.key_of_cell(cell);
+      int m = listed++;
+      for (; m > 0 && keys[m - 1] > k; --m) keys[m] = keys[m - 1];
+      keys[m] = k;
+    };
     if constexpr (dim == 2) {
       for (c[1] = lo[1]; c[1] < lo[1] + count[1]; ++c[1])
-        for (c[0] = lo[0]; c[0] < lo[0] + count[0]; ++c[0]) for_each_in_cell(grid, c, f);
+        for (c[0] = lo[0]; c[0] < lo[0] + count[0]; ++c[0]) visit(c);
     } else {
       for (c[2] = lo[2]; c[2] < lo[2] + count[2]; ++c[2])
         for (c[1] = lo[1]; c[1] < lo[1] + count[1]; ++c[1])
-          for (c[0] = lo[0]; c[0] < lo[0] + count[0]; ++c[0]) for_each_in_cell(grid, c, f);
+          for (c[0] = lo[0]; c[0] < lo[0] + count[0]; ++c[0]) visit(c);
     }
+    for (int m = 0; m < listed; ++m) for_each_in_key(keys[m], f);
   }
   /// Calls f(j) for every particle in the 3^D cells around the cell of x: with cells at least the
   /// kernel support wide, a superset of the particles within the support of x.
@@ -82,6 +91,21 @@ class CellIndex {
   }
 
  private:
+  /// Wraps c in periodic directions; false if it lies outside the grid in another.
+  static bool into_grid(const CellGrid<dim> &grid, std::array<long, dim> &c) {
+    for (int d = 0; d < dim; ++d) {
+      if (grid.periodic(d))
+        c[d] = ((c[d] % grid.cells()[d]) + grid.cells()[d]) % grid.cells()[d];
+      else if (c[d] < 0 || c[d] >= grid.cells()[d])
+        return false;
+    }
+    return true;
+  }
+  template <typename F>
+  void for_each_in_key(std::uint64_t k, F &&f) const {
+    for (std::uint64_t s = cell_begin_[k]; s < cell_begin_[k + 1]; ++s) f(order_[s]);
+  }
+
   std::vector<std::uint64_t> key_, cell_begin_, fill_;
   std::vector<std::uint32_t> order_;
 };

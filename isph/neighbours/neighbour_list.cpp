@@ -5,7 +5,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include "isph/neighbours/nearly_sorted.hpp"
+
 namespace isph {
+
+namespace {
+/// A list with more descents than this is sorted by std::sort (the PPE rows' bound).
+constexpr int max_descents_for_insertion = 8;
+}  // namespace
 
 template <int dim>
 void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
@@ -79,8 +86,9 @@ void NeighbourList<dim>::assemble(const CellGrid<dim> &grid, const std::vector<V
           if (j != i && grid.displacement(position[i], position[j]).squaredNorm() < r2) list.push_back(j);
         });
         // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
-        // support add nothing), which keeps restarts bit-identical.
-        std::sort(list.begin() + static_cast<std::ptrdiff_t>(first), list.end());
+        // support add nothing), which keeps restarts bit-identical. The cells came in key order,
+        // so the list is out of order only where particles changed cells since the last re-sort.
+        sort_nearly_sorted(list.begin() + static_cast<std::ptrdiff_t>(first), list.end(), max_descents_for_insertion);
       } else {
         list.insert(list.end(), old_indices_.begin() + static_cast<std::ptrdiff_t>(old_offsets_[i]),
                     old_indices_.begin() + static_cast<std::ptrdiff_t>(old_offsets_[i + 1]));
@@ -94,16 +102,6 @@ void NeighbourList<dim>::assemble(const CellGrid<dim> &grid, const std::vector<V
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < blocks; ++b)
     std::copy(block_lists_[b].begin(), block_lists_[b].end(), indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[b * block]));
-}
-
-template <int dim>
-double NeighbourList<dim>::max_displacement(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position) const {
-  if (built_at_.size() != position.size()) return std::numeric_limits<double>::infinity();
-  double m2 = 0.0;
-#pragma omp parallel for reduction(max : m2) schedule(static) if (position.size() >= parallel_threshold)
-  for (std::size_t i = 0; i < position.size(); ++i)
-    m2 = std::max(m2, grid.displacement(built_at_[i], position[i]).squaredNorm());
-  return std::sqrt(m2);
 }
 
 template <int dim>

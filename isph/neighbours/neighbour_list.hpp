@@ -38,8 +38,6 @@ class NeighbourList {
   const std::uint32_t *end(std::size_t i) const { return indices_.data() + offsets_[i + 1]; }
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
 
-  /// Largest displacement since the build, for the skin test.
-  double max_displacement(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position) const;
   /// Sets moved[i] (never clears it) for every particle at least `limit` from its position at the
   /// build; returns how many are set. `moved` has one entry per particle.
   std::size_t mark_moved(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position, double limit,

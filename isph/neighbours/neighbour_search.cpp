@@ -10,7 +10,7 @@ typename NeighbourSearch<dim>::Update NeighbourSearch<dim>::update(const StepCon
   if (!resort_due && !force_rebuild_ && moved_.size() == p.size()) {
     const double skin = context.search_radius - context.kernel.support();
     if (all_.mark_moved(context.grid, p.position, 0.5 * skin, moved_) == 0) return {};
-    if (refresh(context, p)) return {true, true, false};
+    if (refresh(context, p, skin)) return {true, true, false};
   }
   if (resort_due) {
     // The order the fluid–wall list's cell index would have (its candidates first, by cell key):
@@ -59,9 +59,8 @@ void NeighbourSearch<dim>::build(const StepContext<dim> &context, const Particle
 /// at every update since, so they have closed in by less than a skin since the build and by less
 /// than two since any later renewal — which is therefore built with twice the skin.
 template <int dim>
-bool NeighbourSearch<dim>::refresh(const StepContext<dim> &context, const ParticleSet<dim> &p) {
-  const double support = context.kernel.support(), skin = context.search_radius - support;
-  const double radius = support + 2.0 * skin;
+bool NeighbourSearch<dim>::refresh(const StepContext<dim> &context, const ParticleSet<dim> &p, double skin) {
+  const double support = context.kernel.support(), radius = support + 2.0 * skin;
   const auto at_most = static_cast<std::size_t>(refresh_fraction * static_cast<double>(wanted_count_));
   if (!all_.refresh(context.grid, p.position, wanted_, radius, &wanted_, moved_, support, at_most))
     return false;

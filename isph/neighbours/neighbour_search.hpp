@@ -34,13 +34,14 @@ class NeighbourSearch {
   const NeighbourList<dim> &skeleton() const { return skeleton_; }
 
   /// A refresh that would renew more than this fraction of the lists builds them all instead (which
-  /// also clears the marks of the moved particles): docs/performance.md measures 0.1–0.5.
+  /// also clears the marks of the moved particles): docs/performance.md measures 0.1–0.5
+  /// ("Partial refreshes of the lists").
   static constexpr double refresh_fraction = 0.25;
 
  private:
   void build(const StepContext<dim> &context, const ParticleSet<dim> &particles);
   /// Renews the lists near the particles marked in moved_; false if a full build should be done.
-  bool refresh(const StepContext<dim> &context, const ParticleSet<dim> &particles);
+  bool refresh(const StepContext<dim> &context, const ParticleSet<dim> &particles, double skin);
   /// The particle masks of the lists: those the fluid–wall list lists and finds (fluid, wall,
   /// dummy, buffer), and the fluid and the skeleton points of the skeleton list.
   void classify(const ParticleSet<dim> &particles);

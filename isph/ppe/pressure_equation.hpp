@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "isph/neighbours/nearly_sorted.hpp"
 #include "isph/ppe/csr_matrix.hpp"
 #include "isph/ppe/laplacian.hpp"
 #include "isph/step/step_state.hpp"
@@ -75,21 +76,8 @@ class PressureEquation {
     void finish_row() {
       const std::size_t n = touched.size();
       entries.resize(n);
-      int descents = 0;
-      for (std::size_t k = 0; k < n; ++k) {
-        entries[k] = {touched[k], value[k]};
-        descents += k > 0 && touched[k] < touched[k - 1];
-      }
-      if (descents <= max_descents_for_insertion) {
-        for (std::size_t k = 1; k < n; ++k) {
-          const std::pair<int, double> e = entries[k];
-          std::size_t m = k;
-          for (; m > 0 && entries[m - 1].first > e.first; --m) entries[m] = entries[m - 1];
-          entries[m] = e;
-        }
-      } else {
-        std::sort(entries.begin(), entries.end());
-      }
+      for (std::size_t k = 0; k < n; ++k) entries[k] = {touched[k], value[k]};
+      sort_nearly_sorted(entries.begin(), entries.end(), max_descents_for_insertion);
       for (const auto &[column, v] : entries) {
         columns.push_back(column);
         values.push_back(v);

@@ -1,11 +1,11 @@
 // The cell-list neighbour search against brute force, with and without periodicity, and the
 // Verlet upkeep (partial refreshes between full builds) against the pairs it must never miss.
-#include <iostream>
 #include <random>
 #include <set>
 
 #include <gtest/gtest.h>
 
+#include "isph/neighbours/nearly_sorted.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 #include "isph/neighbours/neighbour_search.hpp"
 #include "solver_fixture.hpp"
@@ -137,6 +137,7 @@ TEST(NeighbourSearch, RefreshesKeepEveryPairWithinTheSupport) {
       const std::vector<std::uint32_t> got(list.begin(i), list.end(i));
       ASSERT_TRUE(std::adjacent_find(got.begin(), got.end(), std::greater_equal<>()) == got.end())
           << "not strictly ascending: particle " << i;
+      ASSERT_FALSE(std::binary_search(got.begin(), got.end(), static_cast<std::uint32_t>(i))) << "lists itself: " << i;
       for (std::size_t j = 0; j < p.size(); ++j) {
         if (j == i || (p.kind[j] != ParticleKind::fluid && !is_boundary(p.kind[j]))) continue;
         if (context.grid.displacement(p.position[i], p.position[j]).norm() >= support) continue;
@@ -145,9 +146,8 @@ TEST(NeighbourSearch, RefreshesKeepEveryPairWithinTheSupport) {
       }
     }
   }
-  EXPECT_GT(refreshes, 40);
+  EXPECT_GT(refreshes, 40);  // measured 122 refreshes, 13 full builds
   EXPECT_GT(builds, 3);
-  std::cout << refreshes << " refreshes, " << builds << " builds\n";
 }
 
 // The case the renewal radius (support + 2 skins) is for: a list renewed because a moved particle
@@ -186,6 +186,95 @@ TEST(NeighbourSearch, ARenewedListHoldsPairsClosingInByTwoSkins) {
   ASSERT_TRUE(search.update(context, p, false).refreshed);
   EXPECT_TRUE(listed(i, j));
   EXPECT_TRUE(listed(j, i));
+}
+
+// A mark lasts until the next full build, even after the particle has come back within half a
+// skin of where it was: j, marked, goes out of reach while k's list is renewed (a kick next to k)
+// and returns; k's renewed list has never seen it, and only j's mark gets k's list renewed again.
+TEST(NeighbourSearch, AMarkLastsUntilTheNextBuild) {
+  testing_support::SolverRun run(testing_support::tank_case(0.6, 0.3, 0.02));
+  const StepContext<2> context(run.c);
+  ParticleSet<2> p = run.particles();
+  const double support = context.kernel.support(), skin = context.search_radius - support;
+  std::vector<std::size_t> fluid;
+  for (std::size_t n = 0; n < p.size(); ++n)
+    if (p.kind[n] == ParticleKind::fluid) fluid.push_back(n);
+  const std::size_t k = fluid[0], j = fluid[1], m = fluid[2];
+  const Vec2 at_k(0.3, 0.6), ex(1.0, 0.0), ey(0.0, 1.0);
+  p.position[k] = at_k;
+  p.position[j] = at_k + (support + 0.85 * skin) * ex;
+  p.position[m] = at_k - 0.9 * support * ex;
+  NeighbourSearch<2> search;
+  search.update(context, p, false);
+  auto listed = [&](std::size_t a, std::size_t b) {
+    return std::binary_search(search.all().begin(a), search.all().end(a), static_cast<std::uint32_t>(b));
+  };
+  p.position[j] += 3.0 * skin * ex;  // j marked, beyond support + 2 skins of k
+  p.position[m] += 0.6 * skin * ey;  // m marked next to k: k's list renewed without j
+  ASSERT_TRUE(search.update(context, p, false).refreshed);
+  ASSERT_FALSE(listed(k, j));
+  p.position[j] -= 3.45 * skin * ex;  // back, 0.45 skin from its build position; k 0.45 skin the other way
+  p.position[k] += 0.45 * skin * ex;
+  p.position[m] = Vec2(0.05, 0.75);
+  ASSERT_LT((p.position[j] - p.position[k]).norm(), support);
+  ASSERT_TRUE(search.update(context, p, false).refreshed);
+  EXPECT_TRUE(listed(k, j));
+}
+
+// The refresh on the threads (above the size at which its loops run in parallel) and across a
+// periodic boundary, against brute force: random points, most drifting, a few jumping.
+TEST(NeighbourList, RefreshOnThreadsAndAcrossAPeriodicBoundaryListsEveryPair) {
+  const Box<2> box{Vec2(0.0, 0.0), Vec2(3.0, 1.5)};
+  const double support = 0.05, skin = 0.005, radius = support + skin;
+  const CellGrid<2> grid(box, radius, {true, false});
+  std::vector<Vec2> x = random_points(9000, box, 23);
+  const std::vector<std::uint8_t> wanted(x.size(), 1);
+  NeighbourList<2> list;
+  list.build(grid, x, wanted, radius);
+  std::vector<std::uint8_t> moved(x.size(), 0);
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int refreshes = 0;
+  for (int update = 0; update < 6; ++update) {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i] += (i % 97 == 0 ? 1.2 : 0.06) * skin * Vec2(unit(rng), unit(rng));
+      x[i] = grid.wrap(x[i]);
+      x[i].y() = std::clamp(x[i].y(), 0.0, 1.5);
+    }
+    list.mark_moved(grid, x, 0.5 * skin, moved);
+    refreshes += list.refresh(grid, x, wanted, support + 2.0 * skin, &wanted, moved, support, x.size() / 2);
+    CellIndex<2> cells;
+    cells.build(grid, x);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const std::vector<std::uint32_t> got(list.begin(i), list.end(i));
+      ASSERT_TRUE(std::is_sorted(got.begin(), got.end()));
+      cells.for_each_within(grid, x[i], support, [&](std::uint32_t j) {
+        if (j == i || grid.displacement(x[i], x[j]).norm() >= support) return;
+        ASSERT_TRUE(std::binary_search(got.begin(), got.end(), j)) << "update " << update << ": " << j << " near " << i;
+      });
+    }
+  }
+  EXPECT_EQ(refreshes, 6);
+}
+
+// Nearly sorted ranges (a few elements out of place) and shuffled ones: the same as std::sort,
+// whichever way the descents send them.
+TEST(NearlySorted, SortsAsStdSortDoes) {
+  std::mt19937 rng(3);
+  for (const int swaps : {0, 1, 3, 8, 40}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<std::uint32_t> v(1 + rng() % 80);
+      for (std::size_t k = 0; k < v.size(); ++k) v[k] = static_cast<std::uint32_t>(3 * k);
+      for (int s = 0; s < swaps; ++s) std::swap(v[rng() % v.size()], v[rng() % v.size()]);
+      std::vector<std::uint32_t> expected = v;
+      std::sort(expected.begin(), expected.end());
+      sort_nearly_sorted(v.begin(), v.end(), 8);
+      EXPECT_EQ(v, expected) << swaps << " swaps";
+    }
+  }
+  std::vector<std::uint32_t> empty;
+  sort_nearly_sorted(empty.begin(), empty.end(), 8);
+  EXPECT_TRUE(empty.empty());
 }
 
 TEST(CellGrid, PeriodicDisplacementAndWrap) {
