@@ -45,7 +45,14 @@ class CellIndex {
     std::array<long, dim> lo, count, c;
     const std::array<long, dim> centre = grid.cell_of(x);
     long cells = 1;
-    for (int d = 0; d < dim; ++d) {
+    bool within_one_cell = true;  // then the 3^D cells around x's own, as a full build needs
+    for (int d = 0; d < dim; ++d) within_one_cell = within_one_cell && radius <= grid.cell_size(d);
+    for (int d = 0; d < dim && within_one_cell; ++d) {
+      lo[d] = centre[d] - 1;
+      count[d] = grid.periodic(d) ? std::min(3L, grid.cells()[d]) : 3;
+      cells *= count[d];
+    }
+    for (int d = 0; d < dim && !within_one_cell; ++d) {
       // from the cell of x, as many cells either way as the radius reaches past its faces
       double offset = x[d] - grid.origin(d) - static_cast<double>(centre[d]) * grid.cell_size(d);
       if (grid.periodic(d) && (offset < 0.0 || offset > grid.cell_size(d)))  // x is an image of the box's point

@@ -30,21 +30,27 @@ bool NeighbourList<dim>::refresh(const CellGrid<dim> &grid, const std::vector<Ve
                                  double reach, std::size_t at_most) {
   const std::size_t n = position.size();
   if (built_at_.size() != n) throw std::logic_error("NeighbourList::refresh: the particles changed since the build");
-  cells_.build(grid, position, candidate, false);
   renew_.assign(moved.begin(), moved.end());
-  const double reach2 = reach * reach;
-  // The marks only ever go from 0 to 1, so racing threads agree (relaxed atomic stores).
-  if (reach > 0.0) {
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
-    for (std::size_t j = 0; j < n; ++j)
-      if (moved[j] && (!candidate || (*candidate)[j]))
-        cells_.for_each_within(grid, position[j], reach, [&](std::uint32_t k) {
-          if (grid.displacement(position[j], position[k]).squaredNorm() < reach2) __atomic_store_n(&renew_[k], 1, __ATOMIC_RELAXED);
-        });
-  }
   std::size_t renewed = 0;
   for (std::size_t i = 0; i < n; ++i) renewed += wanted[i] && renew_[i];
   if (renewed > at_most) return false;
+  cells_.build(grid, position, candidate, false);
+  const double reach2 = reach * reach;
+  // The marks only ever go from 0 to 1, so racing threads agree (relaxed atomics); the count of
+  // renewed lists only grows, so stopping once it passes `at_most` decides as the whole count would.
+  bool too_many = false;
+  if (reach > 0.0) {
+#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!moved[j] || (candidate && !(*candidate)[j]) || __atomic_load_n(&too_many, __ATOMIC_RELAXED)) continue;
+      cells_.for_each_within(grid, position[j], reach, [&](std::uint32_t k) {
+        if (!wanted[k] || grid.displacement(position[j], position[k]).squaredNorm() >= reach2) return;
+        if (!__atomic_exchange_n(&renew_[k], 1, __ATOMIC_RELAXED) && __atomic_add_fetch(&renewed, 1, __ATOMIC_RELAXED) > at_most)
+          __atomic_store_n(&too_many, true, __ATOMIC_RELAXED);
+      });
+    }
+  }
+  if (too_many || renewed > at_most) return false;
   assemble(grid, position, wanted, radius, true, [&](std::size_t i) { return renew_[i] != 0; });
   return true;
 }

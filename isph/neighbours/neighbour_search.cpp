@@ -9,8 +9,10 @@ typename NeighbourSearch<dim>::Update NeighbourSearch<dim>::update(const StepCon
                                                                    bool resort_due) {
   if (!resort_due && !force_rebuild_ && moved_.size() == p.size()) {
     const double skin = context.search_radius - context.kernel.support();
-    if (all_.mark_moved(context.grid, p.position, 0.5 * skin, moved_) == 0) return {};
-    if (refresh(context, p, skin)) return {true, true, false};
+    const std::size_t moved = all_.mark_moved(context.grid, p.position, 0.5 * skin, moved_);
+    if (moved == 0) return {};
+    // A fast flow marks many at once: then no search for what a refresh would renew.
+    if (moved <= refresh_limit() && refresh(context, p, skin)) return {true, true, false};
   }
   if (resort_due) {
     // The order the fluid–wall list's cell index would have (its candidates first, by cell key):
@@ -61,8 +63,7 @@ void NeighbourSearch<dim>::build(const StepContext<dim> &context, const Particle
 template <int dim>
 bool NeighbourSearch<dim>::refresh(const StepContext<dim> &context, const ParticleSet<dim> &p, double skin) {
   const double support = context.kernel.support(), radius = support + 2.0 * skin;
-  const auto at_most = static_cast<std::size_t>(refresh_fraction * static_cast<double>(wanted_count_));
-  if (!all_.refresh(context.grid, p.position, wanted_, radius, &wanted_, moved_, support, at_most))
+  if (!all_.refresh(context.grid, p.position, wanted_, radius, &wanted_, moved_, support, refresh_limit()))
     return false;
   // The skeleton points never move: a fluid particle's list goes stale only with its own motion.
   if (direct_skeleton(context))

@@ -36,7 +36,7 @@ class NeighbourSearch {
   /// A refresh that would renew more than this fraction of the lists builds them all instead (which
   /// also clears the marks of the moved particles): docs/performance.md measures 0.1–0.5
   /// ("Partial refreshes of the lists").
-  static constexpr double refresh_fraction = 0.25;
+  static constexpr double refresh_fraction = 0.1;
 
  private:
   void build(const StepContext<dim> &context, const ParticleSet<dim> &particles);
@@ -46,6 +46,9 @@ class NeighbourSearch {
   /// dummy, buffer), and the fluid and the skeleton points of the skeleton list.
   void classify(const ParticleSet<dim> &particles);
   bool direct_skeleton(const StepContext<dim> &context) const;
+  std::size_t refresh_limit() const {
+    return static_cast<std::size_t>(refresh_fraction * static_cast<double>(wanted_count_));
+  }
 
   NeighbourList<dim> all_, skeleton_;
   CellIndex<dim> order_;  ///< the cell order of a re-sort (kept: no reallocation per re-sort)

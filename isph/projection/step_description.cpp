@@ -36,7 +36,8 @@ std::vector<StageDescription> describe_step(const Case &c) {
   std::vector<StageDescription> d;
   d.push_back({"neighbours", "formulation §7; §11 step 1",
                {"cell list and Verlet list, radius 2h + " + number(s.neighbour_skin) + " h, re-sorted by Morton key " +
-                std::to_string(s.reorder_interval) + " steps after the last re-sort (an open boundary's exchange re-sorts too)"}});
+                std::to_string(s.reorder_interval) + " steps after the last re-sort (an open boundary's exchange re-sorts too)",
+                "between builds, only the lists near particles that moved half the skin are renewed (with twice the skin)"}});
   if (porous)
     d.push_back({"porous state", "formulation §3–§5, §10.1",
                  {"φ, Dφ/Dt and V = V_0/φ by summation over the skeleton — the method paper, Eqs. 7, 8, 17" +
