@@ -1,5 +1,6 @@
 // The cell-list neighbour search against brute force, with and without periodicity, and the
 // Verlet upkeep (partial refreshes between full builds) against the pairs it must never miss.
+#include <array>
 #include <random>
 #include <set>
 
@@ -150,75 +151,79 @@ TEST(NeighbourSearch, RefreshesKeepEveryPairWithinTheSupport) {
   EXPECT_GT(builds, 3);
 }
 
+/// Three fluid particles of a still tank, to be placed above its water, and the search over them.
+struct ThreeAboveTheWater {
+  testing_support::SolverRun run{testing_support::tank_case(0.6, 0.3, 0.02)};
+  const StepContext<2> context{run.c};
+  ParticleSet<2> p = run.particles();
+  const double support = context.kernel.support(), skin = context.search_radius - support;
+  std::array<std::size_t, 3> particle{};
+  NeighbourSearch<2> search;
+
+  ThreeAboveTheWater() {
+    std::size_t found = 0;
+    for (std::size_t n = 0; n < p.size() && found < 3; ++n)
+      if (p.kind[n] == ParticleKind::fluid) particle[found++] = n;
+  }
+  bool update() { return search.update(context, p, false).refreshed; }
+  bool listed(std::size_t a, std::size_t b) const {
+    return std::binary_search(search.all().begin(a), search.all().end(a), static_cast<std::uint32_t>(b));
+  }
+};
+
 // The case the renewal radius (support + 2 skins) is for: a list renewed because a moved particle
 // came near, kept afterwards, must still hold a neighbour that was nearly two skins beyond the
 // support at the renewal and then closed in while neither moved half a skin from where it was at
 // the build. Three particles above the water: i, j just inside i's search radius, and k, which a
 // kick marks as moved next to i and then takes far away.
 TEST(NeighbourSearch, ARenewedListHoldsPairsClosingInByTwoSkins) {
-  testing_support::SolverRun run(testing_support::tank_case(0.6, 0.3, 0.02));
-  const StepContext<2> context(run.c);
-  ParticleSet<2> p = run.particles();
-  const double support = context.kernel.support(), skin = context.search_radius - support;
-  std::vector<std::size_t> fluid;
-  for (std::size_t n = 0; n < p.size(); ++n)
-    if (p.kind[n] == ParticleKind::fluid) fluid.push_back(n);
-  const std::size_t i = fluid[0], j = fluid[1], k = fluid[2];
+  ThreeAboveTheWater t;
+  auto &p = t.p;
+  const double support = t.support, skin = t.skin;
+  const std::size_t i = t.particle[0], j = t.particle[1], k = t.particle[2];
   const Vec2 at_i(0.3, 0.6), ex(1.0, 0.0);
   p.position[i] = at_i;
   p.position[j] = at_i + (support + 0.95 * skin) * ex;
   p.position[k] = at_i - 0.9 * support * ex;
-  NeighbourSearch<2> search;
-  search.update(context, p, false);
-  auto listed = [&](std::size_t a, std::size_t b) {
-    return std::binary_search(search.all().begin(a), search.all().end(a), static_cast<std::uint32_t>(b));
-  };
+  t.update();
   // Apart by 0.98 skin, each just under half a skin from the build; k kicked: i's list is renewed.
   p.position[i] -= 0.49 * skin * ex;
   p.position[j] += 0.49 * skin * ex;
   p.position[k] += 0.6 * skin * Vec2(0.0, -1.0);
-  ASSERT_TRUE(search.update(context, p, false).refreshed);
+  ASSERT_TRUE(t.update());
   // Together by 1.96 skin: within the support now, and nothing near i has moved.
   p.position[i] += 0.98 * skin * ex;
   p.position[j] -= 0.98 * skin * ex;
   p.position[k] = Vec2(0.05, 0.75);
   ASSERT_LT((p.position[j] - p.position[i]).norm(), support);
-  ASSERT_TRUE(search.update(context, p, false).refreshed);
-  EXPECT_TRUE(listed(i, j));
-  EXPECT_TRUE(listed(j, i));
+  ASSERT_TRUE(t.update());
+  EXPECT_TRUE(t.listed(i, j));
+  EXPECT_TRUE(t.listed(j, i));
 }
 
 // A mark lasts until the next full build, even after the particle has come back within half a
 // skin of where it was: j, marked, goes out of reach while k's list is renewed (a kick next to k)
 // and returns; k's renewed list has never seen it, and only j's mark gets k's list renewed again.
 TEST(NeighbourSearch, AMarkLastsUntilTheNextBuild) {
-  testing_support::SolverRun run(testing_support::tank_case(0.6, 0.3, 0.02));
-  const StepContext<2> context(run.c);
-  ParticleSet<2> p = run.particles();
-  const double support = context.kernel.support(), skin = context.search_radius - support;
-  std::vector<std::size_t> fluid;
-  for (std::size_t n = 0; n < p.size(); ++n)
-    if (p.kind[n] == ParticleKind::fluid) fluid.push_back(n);
-  const std::size_t k = fluid[0], j = fluid[1], m = fluid[2];
+  ThreeAboveTheWater t;
+  auto &p = t.p;
+  const double support = t.support, skin = t.skin;
+  const std::size_t k = t.particle[0], j = t.particle[1], m = t.particle[2];
   const Vec2 at_k(0.3, 0.6), ex(1.0, 0.0), ey(0.0, 1.0);
   p.position[k] = at_k;
   p.position[j] = at_k + (support + 0.85 * skin) * ex;
   p.position[m] = at_k - 0.9 * support * ex;
-  NeighbourSearch<2> search;
-  search.update(context, p, false);
-  auto listed = [&](std::size_t a, std::size_t b) {
-    return std::binary_search(search.all().begin(a), search.all().end(a), static_cast<std::uint32_t>(b));
-  };
+  t.update();
   p.position[j] += 3.0 * skin * ex;  // j marked, beyond support + 2 skins of k
   p.position[m] += 0.6 * skin * ey;  // m marked next to k: k's list renewed without j
-  ASSERT_TRUE(search.update(context, p, false).refreshed);
-  ASSERT_FALSE(listed(k, j));
+  ASSERT_TRUE(t.update());
+  ASSERT_FALSE(t.listed(k, j));
   p.position[j] -= 3.45 * skin * ex;  // back, 0.45 skin from its build position; k 0.45 skin the other way
   p.position[k] += 0.45 * skin * ex;
   p.position[m] = Vec2(0.05, 0.75);
   ASSERT_LT((p.position[j] - p.position[k]).norm(), support);
-  ASSERT_TRUE(search.update(context, p, false).refreshed);
-  EXPECT_TRUE(listed(k, j));
+  ASSERT_TRUE(t.update());
+  EXPECT_TRUE(t.listed(k, j));
 }
 
 // The refresh on the threads (above the size at which its loops run in parallel) and across a
