@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 #include <stdexcept>
 
 #include "isph/neighbours/nearly_sorted.hpp"
@@ -13,6 +14,24 @@ namespace {
 /// A list with more descents than this is sorted by std::sort (the PPE rows' bound).
 constexpr int max_descents_for_insertion = 8;
 }  // namespace
+
+template <int dim>
+void NeighbourList<dim>::Candidates::gather(const CellIndex<dim> &cells, const CellGrid<dim> &grid,
+                                            const std::vector<Vec<dim>> &position, const Vec<dim> &x, double radius,
+                                            bool within_one_cell) {
+  if (within_one_cell) {
+    const std::array<long, dim> c = grid.cell_of(x);
+    if (valid && c == cell) return;
+    cell = c;
+    valid = true;
+  }
+  id.clear();
+  this->x.clear();
+  cells.for_each_within(grid, x, radius, [&](std::uint32_t j) {
+    id.push_back(j);
+    this->x.push_back(position[j]);
+  });
+}
 
 template <int dim>
 void NeighbourList<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
@@ -72,36 +91,57 @@ void NeighbourList<dim>::assemble(const CellGrid<dim> &grid, const std::vector<V
   offsets_.swap(old_offsets_);  // the kept lists are read from the old arrays
   indices_.swap(old_indices_);
   offsets_.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 1) if (n >= parallel_threshold)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t first_i = b * block, last_i = std::min(n, (b + 1) * block);
-    bool any = !keep_blocks;
-    for (std::size_t i = first_i; i < last_i && !any; ++i) any = wanted[i] && renew(i);
-    if (!any) {
-      for (std::size_t i = first_i; i < last_i; ++i) offsets_[i + 1] = old_offsets_[i + 1] - old_offsets_[i];
-      continue;
-    }
-    std::vector<std::uint32_t> list;  // a local header: the blocks' headers share cache lines
-    list.swap(block_lists_[b]);
-    list.clear();
-    for (std::size_t i = first_i; i < last_i; ++i) {
-      if (!wanted[i]) continue;
-      const std::size_t first = list.size();
-      if (renew(i)) {
-        cells_.for_each_within(grid, position[i], radius, [&](std::uint32_t j) {
-          if (j != i && grid.displacement(position[i], position[j]).squaredNorm() < r2) list.push_back(j);
-        });
-        // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
-        // support add nothing), which keeps restarts bit-identical. The cells came in key order,
-        // so the list is out of order only where particles changed cells since the last re-sort.
-        sort_nearly_sorted(list.begin() + static_cast<std::ptrdiff_t>(first), list.end(), max_descents_for_insertion);
-      } else {
-        list.insert(list.end(), old_indices_.begin() + static_cast<std::ptrdiff_t>(old_offsets_[i]),
-                    old_indices_.begin() + static_cast<std::ptrdiff_t>(old_offsets_[i + 1]));
+  // Where the radius is within one cell (a full build), the cells searched are those around the
+  // particle's own, so consecutive particles of one cell share the gathered candidates.
+  bool within_one_cell = true;
+  for (int d = 0; d < dim; ++d) within_one_cell = within_one_cell && radius <= grid.cell_size(d);
+  if (candidates_.size() < static_cast<std::size_t>(omp_get_max_threads())) candidates_.resize(omp_get_max_threads());
+  for (auto &c : candidates_) c.valid = false;
+#pragma omp parallel if (n >= parallel_threshold)
+  {
+    Candidates &candidates = candidates_[omp_get_thread_num()];
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t first_i = b * block, last_i = std::min(n, (b + 1) * block);
+      bool any = !keep_blocks;
+      for (std::size_t i = first_i; i < last_i && !any; ++i) any = wanted[i] && renew(i);
+      if (!any) {
+        for (std::size_t i = first_i; i < last_i; ++i) offsets_[i + 1] = old_offsets_[i + 1] - old_offsets_[i];
+        continue;
       }
-      offsets_[i + 1] = list.size() - first;
+      std::vector<std::uint32_t> list;  // a local header: the blocks' headers share cache lines
+      list.swap(block_lists_[b]);
+      list.clear();
+      for (std::size_t i = first_i; i < last_i; ++i) {
+        if (!wanted[i]) continue;
+        const std::size_t first = list.size();
+        if (renew(i)) {
+          candidates.gather(cells_, grid, position, position[i], radius, within_one_cell);
+          // Every candidate is written and the end advanced only for those within the radius: the
+          // test is then no branch, which a third of the candidates passing would mispredict.
+          const Vec<dim> xi = position[i];
+          const std::size_t m = candidates.id.size();
+          list.resize(first + m);
+          std::uint32_t *out = list.data() + first;
+          std::size_t kept = 0;
+          for (std::size_t c = 0; c < m; ++c) {
+            const std::uint32_t j = candidates.id[c];
+            out[kept] = j;
+            kept += (j != i) & (grid.displacement(xi, candidates.x[c]).squaredNorm() < r2);
+          }
+          list.resize(first + kept);
+          // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
+          // support add nothing), which keeps restarts bit-identical. The cells came in key order,
+          // so the list is out of order only where particles changed cells since the last re-sort.
+          sort_nearly_sorted(list.begin() + static_cast<std::ptrdiff_t>(first), list.end(), max_descents_for_insertion);
+        } else {
+          list.insert(list.end(), old_indices_.begin() + static_cast<std::ptrdiff_t>(old_offsets_[i]),
+                      old_indices_.begin() + static_cast<std::ptrdiff_t>(old_offsets_[i + 1]));
+        }
+        offsets_[i + 1] = list.size() - first;
+      }
+      block_lists_[b].swap(list);
     }
-    block_lists_[b].swap(list);
   }
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
   indices_.resize(offsets_[n]);

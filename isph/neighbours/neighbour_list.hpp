@@ -50,11 +50,23 @@ class NeighbourList {
   void assemble(const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position, const std::vector<std::uint8_t> &wanted,
                 double radius, bool keep_blocks, Renew &&renew);
 
+  /// The candidates of one search, ids and positions side by side (a thread's); with a
+  /// radius within one cell, kept while the searches come from the same cell.
+  struct alignas(64) Candidates {  // a cache line each: the threads write their headers at every candidate
+    std::vector<std::uint32_t> id;
+    std::vector<Vec<dim>> x;
+    std::array<long, dim> cell{};
+    bool valid = false;
+    void gather(const CellIndex<dim> &cells, const CellGrid<dim> &grid, const std::vector<Vec<dim>> &position,
+                const Vec<dim> &x, double radius, bool within_one_cell);
+  };
+
   std::vector<std::uint64_t> offsets_, old_offsets_;
   std::vector<std::uint32_t> indices_, old_indices_;
   std::vector<Vec<dim>> built_at_;
   std::vector<std::uint8_t> renew_;
   CellIndex<dim> cells_;  ///< the candidates only; kept between builds (no reallocation, no page faults per step)
+  std::vector<Candidates> candidates_;  ///< one per thread, kept too
   std::vector<std::vector<std::uint32_t>> block_lists_;  ///< each block's lists during a build, kept too
 };
 
