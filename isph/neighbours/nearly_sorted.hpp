@@ -13,6 +13,7 @@ template <typename It>
 void sort_nearly_sorted(It first, It last, int max_descents) {
   int descents = 0;
   for (It k = first; k != last && std::next(k) != last && descents <= max_descents; ++k) descents += *std::next(k) < *k;
+  if (descents == 0) return;
   if (descents > max_descents) return std::sort(first, last);
   for (It k = first; k != last; ++k) {
     auto e = std::move(*k);

@@ -105,17 +105,17 @@ TEST(CellIndex, ForEachWithinFindsEveryParticleInTheRadiusOnce) {
 // columns slide up and down, so neighbours approach each other by up to a skin before a full build
 // is due) while kicks of several times half the skin hit a few particles every few updates, as a
 // free overfall's fast particles do: both kinds of update, partial refreshes and full builds, run.
-TEST(NeighbourSearch, RefreshesKeepEveryPairWithinTheSupport) {
-  const double d = 0.02;
-  testing_support::SolverRun run(testing_support::tank_case(0.6, 0.3, d));
-  const StepContext<2> context(run.c);
-  ParticleSet<2> p = run.particles();
-  NeighbourSearch<2> search;
+/// Moves the fluid of a still case for 150 updates and calls check(update) after each: alternate
+/// columns of spacing d slide up and down at 0.01–0.05 skins an update, and every third update two
+/// particles are kicked 1.5 skins; positions stay in `box`. Returns the refreshes and full builds.
+template <typename Check>
+std::array<int, 2> shear_and_kick(const StepContext<2> &context, ParticleSet<2> &p, NeighbourSearch<2> &search,
+                                  double d, const Box<2> &box, Check &&check) {
   search.update(context, p, false);
-  const double support = context.kernel.support(), skin = context.search_radius - support;
+  const double skin = context.search_radius - context.kernel.support();
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  std::vector<double> slide(p.size());  // columns at 0.01–0.05 skins per update, alternately up and down
+  std::vector<double> slide(p.size());
   std::vector<std::size_t> fluid;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const long column = std::lround(p.position[i].x() / d);
@@ -123,31 +123,74 @@ TEST(NeighbourSearch, RefreshesKeepEveryPairWithinTheSupport) {
     slide[i] = (column % 2 ? speed : -speed) * skin;
     if (p.kind[i] == ParticleKind::fluid) fluid.push_back(i);
   }
-  int refreshes = 0, builds = 0;
+  std::array<int, 2> counts{0, 0};
   for (int update = 0; update < 150; ++update) {
     for (const std::size_t i : fluid) p.position[i].y() += slide[i];
     if (update % 3 == 1)
       for (int kick = 0; kick < 2; ++kick) p.position[fluid[rng() % fluid.size()]] += 1.5 * skin * Vec2(unit(rng), unit(rng));
-    for (const std::size_t i : fluid) p.position[i] = p.position[i].cwiseMax(Vec2(0.0, 0.0)).cwiseMin(Vec2(0.6, 0.3));
+    for (const std::size_t i : fluid) p.position[i] = p.position[i].cwiseMax(box.min).cwiseMin(box.max);
     const auto u = search.update(context, p, false);
-    refreshes += u.refreshed;
-    builds += u.rebuilt && !u.refreshed;
-    const NeighbourList<2> &list = search.all();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.kind[i] != ParticleKind::fluid && !is_boundary(p.kind[i])) continue;
-      const std::vector<std::uint32_t> got(list.begin(i), list.end(i));
-      ASSERT_TRUE(std::adjacent_find(got.begin(), got.end(), std::greater_equal<>()) == got.end())
-          << "not strictly ascending: particle " << i;
-      ASSERT_FALSE(std::binary_search(got.begin(), got.end(), static_cast<std::uint32_t>(i))) << "lists itself: " << i;
-      for (std::size_t j = 0; j < p.size(); ++j) {
-        if (j == i || (p.kind[j] != ParticleKind::fluid && !is_boundary(p.kind[j]))) continue;
-        if (context.grid.displacement(p.position[i], p.position[j]).norm() >= support) continue;
-        ASSERT_TRUE(std::binary_search(got.begin(), got.end(), static_cast<std::uint32_t>(j)))
-            << "update " << update << ": " << j << " within the support of " << i << " is not listed";
-      }
-    }
+    counts[0] += u.refreshed;
+    counts[1] += u.rebuilt && !u.refreshed;
+    check(update);
   }
+  return counts;
+}
+
+/// Asserts that `list` holds for particle i, in strictly ascending order and without i, every
+/// particle j with `candidate(j)` within the support.
+template <typename Candidate>
+void expect_lists_the_support(const StepContext<2> &context, const ParticleSet<2> &p, const NeighbourList<2> &list,
+                              std::size_t i, Candidate &&candidate, int update) {
+  const std::vector<std::uint32_t> got(list.begin(i), list.end(i));
+  ASSERT_TRUE(std::adjacent_find(got.begin(), got.end(), std::greater_equal<>()) == got.end())
+      << "not strictly ascending: particle " << i;
+  ASSERT_FALSE(std::binary_search(got.begin(), got.end(), static_cast<std::uint32_t>(i))) << "lists itself: " << i;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    if (j == i || !candidate(j)) continue;
+    if (context.grid.displacement(p.position[i], p.position[j]).norm() >= context.kernel.support()) continue;
+    ASSERT_TRUE(std::binary_search(got.begin(), got.end(), static_cast<std::uint32_t>(j)))
+        << "update " << update << ": " << j << " within the support of " << i << " is not listed";
+  }
+}
+
+TEST(NeighbourSearch, RefreshesKeepEveryPairWithinTheSupport) {
+  const double d = 0.02;
+  testing_support::SolverRun run(testing_support::tank_case(0.6, 0.3, d));
+  const StepContext<2> context(run.c);
+  ParticleSet<2> p = run.particles();
+  NeighbourSearch<2> search;
+  auto listed_by_all = [&](std::size_t j) { return p.kind[j] == ParticleKind::fluid || is_boundary(p.kind[j]); };
+  const auto [refreshes, builds] =
+      shear_and_kick(context, p, search, d, Box<2>{Vec2(0.0, 0.0), Vec2(0.6, 0.3)}, [&](int update) {
+        for (std::size_t i = 0; i < p.size(); ++i)
+          if (listed_by_all(i)) expect_lists_the_support(context, p, search.all(), i, listed_by_all, update);
+      });
   EXPECT_GT(refreshes, 40);  // measured 122 refreshes, 13 full builds
+  EXPECT_GT(builds, 3);
+}
+
+// With `isph.skeleton_sums: direct` the fluid particles also list the skeleton points, separately.
+// The skeleton never moves, so a refresh renews only the moved particles' own skeleton lists.
+TEST(NeighbourSearch, RefreshesKeepEverySkeletonPointWithinTheSupport) {
+  const double d = 0.025;
+  testing_support::SolverRun run(
+      testing_support::read_text(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic_two_layer/case.yaml"),
+      {"isph.skeleton_sums=direct", "isph.particle_spacing=" + std::to_string(d)});
+  const StepContext<2> context(run.c);
+  ParticleSet<2> p = run.particles();
+  NeighbourSearch<2> search;
+  auto skeleton_point = [&](std::size_t j) { return p.kind[j] == ParticleKind::skeleton; };
+  std::size_t points = 0;
+  for (std::size_t j = 0; j < p.size(); ++j) points += skeleton_point(j);
+  ASSERT_GT(points, 300u);
+  const auto [refreshes, builds] =
+      shear_and_kick(context, p, search, d, Box<2>{Vec2(0.0, 0.0), Vec2(1.0, 0.6)}, [&](int update) {
+        for (std::size_t i = 0; i < p.size(); ++i)
+          if (p.kind[i] == ParticleKind::fluid)
+            expect_lists_the_support(context, p, search.skeleton(), i, skeleton_point, update);
+      });
+  EXPECT_GT(refreshes, 40);
   EXPECT_GT(builds, 3);
 }
 
