@@ -181,7 +181,9 @@ HYPRE_Solver create_boomeramg() {
   HYPRE_BoomerAMGSetMaxIter(amg, 1);  // one V-cycle per preconditioner application
   HYPRE_BoomerAMGSetTol(amg, 0.0);
   HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
-  HYPRE_BoomerAMGSetInterpType(amg, 6);    // extended+i
+  // Extended interpolation in its matrix-matrix form: its set-up takes 0.4–0.8 of extended+i's (type
+  // 6) for the same iterations within ±0.1 a solve (docs/performance.md, "Stop 27").
+  HYPRE_BoomerAMGSetInterpType(amg, 18);
   HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
   HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
   // One hybrid Gauss–Seidel sweep forward on the way down and one backward on the way up, Gaussian
