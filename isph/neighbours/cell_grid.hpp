@@ -36,6 +36,12 @@ class CellGrid {
   double cell_size(int d) const { return cell_size_[d]; }
   double origin(int d) const { return origin_[d]; }
   bool periodic(int d) const { return periodic_[d]; }
+  /// True if a ball of this radius around any point of a cell lies in the 3^D cells around it.
+  bool within_one_cell(double radius) const {
+    for (int d = 0; d < dim; ++d)
+      if (radius > cell_size_[d]) return false;
+    return true;
+  }
   /// Number of distinct keys (keys are in [0, key_count)).
   std::uint64_t key_count() const { return max_key_; }
 

@@ -45,8 +45,7 @@ class CellIndex {
     std::array<long, dim> lo, count, c;
     const std::array<long, dim> centre = grid.cell_of(x);
     long cells = 1;
-    bool within_one_cell = true;  // then the 3^D cells around x's own, as a full build needs
-    for (int d = 0; d < dim; ++d) within_one_cell = within_one_cell && radius <= grid.cell_size(d);
+    const bool within_one_cell = grid.within_one_cell(radius);  // then the 3^D cells around x's own
     for (int d = 0; d < dim && within_one_cell; ++d) {
       lo[d] = centre[d] - 1;
       count[d] = grid.periodic(d) ? std::min(3L, grid.cells()[d]) : 3;

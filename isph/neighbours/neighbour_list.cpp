@@ -93,8 +93,7 @@ void NeighbourList<dim>::assemble(const CellGrid<dim> &grid, const std::vector<V
   offsets_.assign(n + 1, 0);
   // Where the radius is within one cell (a full build), the cells searched are those around the
   // particle's own, so consecutive particles of one cell share the gathered candidates.
-  bool within_one_cell = true;
-  for (int d = 0; d < dim; ++d) within_one_cell = within_one_cell && radius <= grid.cell_size(d);
+  const bool within_one_cell = grid.within_one_cell(radius);
   if (candidates_.size() < static_cast<std::size_t>(omp_get_max_threads())) candidates_.resize(omp_get_max_threads());
   for (auto &c : candidates_) c.valid = false;
 #pragma omp parallel if (n >= parallel_threshold)

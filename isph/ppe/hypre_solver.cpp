@@ -182,7 +182,7 @@ HYPRE_Solver create_boomeramg() {
   HYPRE_BoomerAMGSetTol(amg, 0.0);
   HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
   // Extended interpolation in its matrix-matrix form: its set-up takes 0.4–0.8 of extended+i's (type
-  // 6) for the same iterations within ±0.1 a solve (docs/performance.md, "Stop 27").
+  // 6) for the same iterations within ±0.13 a solve (docs/performance.md, "Stop 27").
   HYPRE_BoomerAMGSetInterpType(amg, 18);
   HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
   HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
