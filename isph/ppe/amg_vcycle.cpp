@@ -64,6 +64,56 @@ struct Block {
       : begin(row_blocks::block_begin(n, block, blocks)), end(row_blocks::block_begin(n, block + 1, blocks)) {}
 };
 
+/// Rows [begin, end) of A's part that a forward sweep from zero reads, into `lower`'s storage.
+void split_lower(const SparseRows &A, int begin, int end, AmgVCycle::LowerPart &lower) {
+  lower.begin = begin;
+  lower.end = end;
+  lower.offsets.resize(end - begin + 1);
+  lower.diagonal.resize(end - begin);
+  lower.columns.clear();
+  lower.values.clear();
+  lower.offsets[0] = 0;
+  for (int i = begin; i < end; ++i) {
+    double diagonal = 0.0;
+    for (int e = A.offsets[i]; e < A.offsets[i + 1]; ++e) {
+      const int j = A.columns[e];
+      if (j == i) {
+        diagonal = A.values[e];
+      } else if (j >= begin && j < i) {
+        lower.columns.push_back(j);
+        lower.values.push_back(A.values[e]);
+      }
+    }
+    lower.diagonal[i - begin] = diagonal;
+    lower.offsets[i - begin + 1] = static_cast<int>(lower.columns.size());
+  }
+}
+
+/// A's lower parts, one per block of rows, each formed on its block's thread.
+void split_lower(const SparseRows &A, std::vector<AmgVCycle::LowerPart> &lower) {
+  lower.resize(row_blocks::blocks_for(A.rows));
+  int team = 1;
+  row_blocks::in_blocks(A.rows, [&](int t, int T) {
+    if (t == 0) team = T;
+    const auto [begin, end] = Block(A.rows, t, T);
+    split_lower(A, begin, end, lower[t]);
+  });
+  lower.resize(team);  // the runtime may grant fewer threads than asked for
+}
+
+/// The forward Gauss–Seidel sweep from u = 0 over one block, on its lower part: the same sums, in
+/// the same order, as sweep<true> with `before` null, without the terms that are exactly 0.
+void sweep_from_zero(const AmgVCycle::LowerPart &lower, const double *f, double *u) {
+  const int *offsets = lower.offsets.data(), *columns = lower.columns.data();
+  const double *values = lower.values.data();
+  for (int n = 0; n < lower.end - lower.begin; ++n) {
+    const int i = lower.begin + n;
+    double s = f[i];
+    for (int e = offsets[n]; e < offsets[n + 1]; ++e) s -= values[e] * u[columns[e]];
+    if (lower.diagonal[n] != 0.0) u[i] = s / lower.diagonal[n];
+  }
+}
+
 }  // namespace
 
 void AmgVCycle::rebuild(const AmgHierarchy &h) {
@@ -76,11 +126,13 @@ void AmgVCycle::rebuild(const AmgHierarchy &h) {
     level.A = h.operators[l];
     level.P = l + 1 < L ? h.interpolations[l] : SparseRows{};
     if (l + 1 < L) transpose(level.P, h.operators[l + 1].rows, level.R);
+    if (l > 0 && l + 1 < L) split_lower(level.A, level.lower);  // level 0's: use_fine()
     level.f.resize(l > 0 ? n : 0);
     level.u.resize(l > 0 ? n : 0);
     level.r.resize(l + 1 < L ? n : 0);
     level.before.resize(n);
   }
+  fine_ = {};
   coarsest_sweeps_ = h.coarsest_sweeps;
   if (coarsest_sweeps_ == 0) {
     const SparseRows &C = levels_.back().A;
@@ -116,7 +168,10 @@ void AmgVCycle::down(const SparseRows &A, Level &level, const double *f, double 
   row_blocks::in_blocks(n, [&](int t, int T) {
     const auto [begin, end] = Block(n, t, T);
     std::fill(u + begin, u + end, 0.0);
-    sweep<true>(A, f, u, nullptr, begin, end);
+    if (T == static_cast<int>(level.lower.size()))  // a level without its lower part (or another team): the full sweep
+      sweep_from_zero(level.lower[t], f, u);
+    else
+      sweep<true>(A, f, u, nullptr, begin, end);
 #pragma omp barrier
     for (int i = begin; i < end; ++i) level.r[i] = f[i] - row_dot(A, u, i);
 #pragma omp barrier
@@ -138,11 +193,18 @@ void AmgVCycle::up(const SparseRows &A, Level &level, const double *f, double *u
   });
 }
 
-void AmgVCycle::apply(const CsrMatrix &fine, const double *f, double *u) {
+void AmgVCycle::use_fine(const CsrMatrix &fine) {
+  if (levels_.empty()) throw std::logic_error("AmgVCycle: no hierarchy");
+  if (fine.rows != levels_[0].A.rows) throw std::logic_error("AmgVCycle: the matrix is not the hierarchy's size");
+  fine_ = SparseRows::of(fine);
+  if (levels() > 1) split_lower(fine_, levels_[0].lower);
+}
+
+void AmgVCycle::apply(const double *f, double *u) {
   const int L = levels();
   if (L == 0) throw std::logic_error("AmgVCycle: no hierarchy");
-  if (fine.rows != levels_[0].A.rows) throw std::logic_error("AmgVCycle: the matrix is not the hierarchy's size");
-  const SparseRows A0 = SparseRows::of(fine);
+  if (fine_.rows != levels_[0].A.rows) throw std::logic_error("AmgVCycle: no fine matrix of the hierarchy's size");
+  const SparseRows &A0 = fine_;
   if (L == 1) {
     relax_coarsest(coarsest_sweeps_ == 0 ? levels_[0].A : A0, f, u, levels_[0].before);
     return;

@@ -40,17 +40,33 @@ class AmgVCycle {
 
   int levels() const { return static_cast<int>(levels_.size()); }
   /// Forgets the hierarchy (before the arrays it points to go).
-  void clear() { levels_.clear(); }
+  void clear() {
+    levels_.clear();
+    fine_ = {};
+  }
 
-  /// u ≈ A⁻¹ f by one cycle from u = 0, with `fine` (the hierarchy's row count and order) as the
-  /// finest level's operator.
-  void apply(const CsrMatrix &fine, const double *f, double *u);
+  /// Makes `fine` (the hierarchy's row count and order) the finest level's operator for the
+  /// apply()s that follow, until it changes: call it again for another matrix or new values.
+  void use_fine(const CsrMatrix &fine);
+
+  /// u ≈ A⁻¹ f by one cycle from u = 0.
+  void apply(const double *f, double *u);
+
+  /// The part of a level's rows that a forward sweep from u = 0 reads, one per thread's block of
+  /// rows: the columns of its own block before the diagonal, in the row's order (the block's later
+  /// columns are still 0 and the other blocks' are taken as 0), and the diagonal.
+  struct LowerPart {
+    int begin = 0, end = 0;
+    std::vector<int> offsets, columns;  ///< offsets: end − begin + 1, from 0
+    std::vector<double> values, diagonal;
+  };
 
  private:
   struct Level {
-    SparseRows A;  ///< level 0: its row count (it smooths with apply()'s matrix) and a one-level LU's entries
+    SparseRows A;  ///< level 0: its row count (it smooths with use_fine()'s matrix) and a one-level LU's entries
     SparseRows P;  ///< to this level from the next coarser one (none on the coarsest)
     CsrMatrix R;   ///< Pᵀ: from this level to the next coarser one
+    std::vector<LowerPart> lower;  ///< one per block, of the operator this level smooths with
     std::vector<double> f, u, r, before;
   };
 
@@ -59,6 +75,7 @@ class AmgVCycle {
   void relax_coarsest(const SparseRows &A, const double *f, double *u, std::vector<double> &before);
 
   std::vector<Level> levels_;
+  SparseRows fine_;
   int coarsest_sweeps_ = 0;
   Eigen::PartialPivLU<Eigen::MatrixXd> coarsest_;
 };

@@ -438,8 +438,9 @@ class HypreAmgSolver final : public LinearSolver {
     const CsrMatrix &fine = map.identity ? A : ordered_;
     const double *rhs = map.identity ? b.data() : ordered_b_.data();
     double *solution = map.identity ? x.data() : ordered_x_.data();
+    cycle_.use_fine(fine);
     const KrylovResult k = bicgstab_.solve(
-        fine, rhs, solution, [&](const double *v, double *z) { cycle_.apply(fine, v, z); }, settings_.tolerance,
+        fine, rhs, solution, [&](const double *v, double *z) { cycle_.apply(v, z); }, settings_.tolerance,
         settings_.max_iterations);
     if (!map.identity)
       for (std::size_t r = 0; r < x.size(); ++r) x[r] = ordered_x_[map.to_setup[r]];

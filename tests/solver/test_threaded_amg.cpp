@@ -13,6 +13,7 @@
 #include "isph/ppe/amg_vcycle.hpp"
 #include "isph/ppe/boomeramg.hpp"
 #include "isph/ppe/linear_solver.hpp"
+#include "isph/ppe/row_blocks.hpp"
 #include "tests/solver/relative_residual.hpp"
 
 namespace isph {
@@ -81,7 +82,8 @@ TEST_F(OneThread, TheCycleIsBoomerAmgsToRoundOff) {
       cycle.rebuild(h);
       ASSERT_GE(cycle.levels(), 4);
       std::vector<double> ours(A.rows, 1.0);  // overwritten: the cycle starts from 0
-      cycle.apply(A, f.data(), ours.data());
+      cycle.use_fine(A);
+      cycle.apply(f.data(), ours.data());
       const std::vector<double> theirs = boomeramg.cycle(f);
       double difference = 0.0;
       for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(ours[i] - theirs[i]));
@@ -144,6 +146,91 @@ TEST(ThreadedAmg, TwoThreadsConvergeDeterministically) {
   double difference = 0.0;
   for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(x2[i] - x1[i]));
   EXPECT_LE(difference, 1e-8 * max_abs(x1));
+}
+
+/// The cycle written out plainly, for `blocks` blocks on levels of at least `parallel_rows` rows:
+/// each block's forward sweep from 0 takes the other blocks' values as 0, its backward sweep takes
+/// them from before the sweep (hybrid Gauss–Seidel); the coarsest level by LU or by its sweeps.
+std::vector<double> hybrid_cycle(const CsrMatrix &fine, const AmgHierarchy &h, const std::vector<double> &f0,
+                                 int blocks) {
+  const std::size_t L = h.operators.size();
+  std::vector<SparseRows> A(h.operators);
+  A[0] = SparseRows::of(fine);
+  std::vector<std::vector<double>> f(L), u(L);
+  f[0] = f0;
+  auto blocks_of = [&](int n) { return n < row_blocks::parallel_rows ? 1 : blocks; };
+  auto sweep = [&](const SparseRows &M, const std::vector<double> &b, std::vector<double> &x, bool forward) {
+    const std::vector<double> before = x;
+    const int n = M.rows, B = blocks_of(n);
+    for (int t = 0; t < B; ++t) {
+      const int begin = row_blocks::block_begin(n, t, B), end = row_blocks::block_begin(n, t + 1, B);
+      for (int k = 0; k < end - begin; ++k) {
+        const int i = forward ? begin + k : end - 1 - k;
+        double s = b[i], diagonal = 0.0;
+        for (int e = M.offsets[i]; e < M.offsets[i + 1]; ++e) {
+          const int j = M.columns[e];
+          if (j == i) diagonal = M.values[e];
+          else s -= M.values[e] * (j >= begin && j < end ? x[j] : before[j]);
+        }
+        x[i] = s / diagonal;
+      }
+    }
+  };
+  for (std::size_t l = 0; l + 1 < L; ++l) {
+    u[l].assign(A[l].rows, 0.0);
+    sweep(A[l], f[l], u[l], true);
+    std::vector<double> r(A[l].rows);
+    for (int i = 0; i < A[l].rows; ++i) r[i] = f[l][i] - row_dot(A[l], u[l].data(), i);
+    f[l + 1].assign(A[l + 1].rows, 0.0);
+    const SparseRows &P = h.interpolations[l];
+    for (int i = 0; i < P.rows; ++i)
+      for (int e = P.offsets[i]; e < P.offsets[i + 1]; ++e) f[l + 1][P.columns[e]] += P.values[e] * r[i];
+  }
+  const SparseRows &C = A[L - 1];
+  if (h.coarsest_sweeps > 0) {
+    u[L - 1].assign(C.rows, 0.0);
+    for (int k = 0; k < h.coarsest_sweeps; ++k) sweep(C, f[L - 1], u[L - 1], true);
+  } else {
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(C.rows, C.rows);
+    for (int r = 0; r < C.rows; ++r)
+      for (int e = C.offsets[r]; e < C.offsets[r + 1]; ++e) dense(r, C.columns[e]) += C.values[e];
+    const Eigen::VectorXd coarse = dense.partialPivLu().solve(Eigen::Map<const Eigen::VectorXd>(f[L - 1].data(), C.rows));
+    u[L - 1].assign(coarse.data(), coarse.data() + C.rows);
+  }
+  for (int l = static_cast<int>(L) - 2; l >= 0; --l) {
+    for (int i = 0; i < A[l].rows; ++i) u[l][i] += row_dot(h.interpolations[l], u[l + 1].data(), i);
+    sweep(A[l], f[l], u[l], false);
+  }
+  return u[0];
+}
+
+// On two threads the cycle is exactly the plain hybrid cycle above (the same sums in the same
+// order), though its forward sweeps read only each row's lower part within its block. Exact
+// equality is the right measure: any other term or order changes the last bits somewhere.
+TEST(ThreadedAmg, TwoThreadsCycleIsExactlyBlockHybridGaussSeidel) {
+  const int threads = omp_get_max_threads();
+  const CsrMatrix A = nine_point(120, 0.2);
+  const std::vector<double> f = smooth_field(A.rows);
+  const BoomerAmg boomeramg(A);
+  const AmgHierarchy h = boomeramg.hierarchy();
+  ASSERT_GE(h.operators.size(), 3u);
+  ASSERT_GE(h.operators[1].rows, row_blocks::parallel_rows);  // two levels split into blocks
+  omp_set_num_threads(2);
+  int team = 0;
+#pragma omp parallel
+#pragma omp single
+  team = omp_get_num_threads();
+  AmgVCycle cycle;
+  cycle.rebuild(h);
+  cycle.use_fine(A);
+  std::vector<double> ours(A.rows, 1.0);
+  cycle.apply(f.data(), ours.data());
+  omp_set_num_threads(threads);
+  ASSERT_EQ(team, 2) << "the runtime did not grant two threads";
+  const std::vector<double> plain = hybrid_cycle(A, h, f, 2);
+  int differing = 0;
+  for (int i = 0; i < A.rows; ++i) differing += ours[i] != plain[i];
+  EXPECT_EQ(differing, 0) << "of " << A.rows << " rows";
 }
 
 // Out of iterations: not converged, and the residual reported is that of the x returned.
