@@ -168,7 +168,8 @@ void AmgVCycle::down(const SparseRows &A, Level &level, const double *f, double 
   row_blocks::in_blocks(n, [&](int t, int T) {
     const auto [begin, end] = Block(n, t, T);
     std::fill(u + begin, u + end, 0.0);
-    if (T == static_cast<int>(level.lower.size()))  // a level without its lower part (or another team): the full sweep
+    // The full sweep where the lower part is missing or was split for another team.
+    if (T == static_cast<int>(level.lower.size()))
       sweep_from_zero(level.lower[t], f, u);
     else
       sweep<true>(A, f, u, nullptr, begin, end);

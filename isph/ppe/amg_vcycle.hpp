@@ -6,7 +6,9 @@
 // step at 10^5 particles. This is the cycle hypre is configured for (hypre_solver.cpp): from a
 // zero guess, one forward Gauss–Seidel sweep on each level on the way down, Gaussian elimination
 // (LU with partial pivoting) on the coarsest, one backward sweep on the way up; the fine level
-// is the current matrix, the coarser ones the set-up's. Where BoomerAMG's coarsening stops early
+// is the current matrix, the coarser ones the set-up's. The sweep down starts from 0, so a row
+// reads only its block's columns before the diagonal: those entries are kept apart, in the row's
+// order (LowerPart), and the sweep reads nothing else. Where BoomerAMG's coarsening stops early
 // it relaxes the coarsest level instead of eliminating, and so does this cycle. On several
 // threads each thread sweeps its own block of rows and reads the other blocks' values from
 // before the sweep — what hypre's "hybrid" Gauss–Seidel (relax types 3 and 4) does across MPI

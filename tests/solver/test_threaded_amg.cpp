@@ -194,7 +194,8 @@ std::vector<double> hybrid_cycle(const CsrMatrix &fine, const AmgHierarchy &h, c
     Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(C.rows, C.rows);
     for (int r = 0; r < C.rows; ++r)
       for (int e = C.offsets[r]; e < C.offsets[r + 1]; ++e) dense(r, C.columns[e]) += C.values[e];
-    const Eigen::VectorXd coarse = dense.partialPivLu().solve(Eigen::Map<const Eigen::VectorXd>(f[L - 1].data(), C.rows));
+    const Eigen::Map<const Eigen::VectorXd> coarse_f(f[L - 1].data(), C.rows);
+    const Eigen::VectorXd coarse = dense.partialPivLu().solve(coarse_f);
     u[L - 1].assign(coarse.data(), coarse.data() + C.rows);
   }
   for (int l = static_cast<int>(L) - 2; l >= 0; --l) {
