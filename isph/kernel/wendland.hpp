@@ -53,6 +53,16 @@ class WendlandQuintic {
     return F_over_r_scale_ * s * s * s;
   }
 
+  /// W and F/r of one pair from one q: each the same number as its own function gives.
+  struct WAndFOverR {
+    double W, F_over_r;
+  };
+  WAndFOverR W_and_F_over_r(double r) const {
+    if (r >= support_) return {0.0, 0.0};
+    const auto [q, s] = q_and_s(r);
+    return {alpha_ * s * s * s * s * (2.0 * q + 1.0), F_over_r_scale_ * s * s * s};
+  }
+
   /// d²W/dr² = (α/h²)(1 − q/2)²(10q − 5).
   double d2W(double r) const {
     if (r >= support_) return 0.0;

@@ -13,6 +13,15 @@
 
 namespace isph {
 
+/// std::round without the call: the call, even on a path never taken, made every pair loop keep its
+/// sums on the stack (all vector registers are the callee's to clobber).
+inline double round_half_away(double t) {
+  if (!(std::abs(t) < 0x1p52)) return t;  // an integer already, or not finite
+  const double n = static_cast<double>(static_cast<std::int64_t>(t));  // towards zero
+  const double f = t - n;                                                // exact
+  return std::copysign(f >= 0.5 ? n + 1.0 : (f <= -0.5 ? n - 1.0 : n), t);
+}
+
 template <int dim>
 class CellGrid {
  public:
@@ -71,7 +80,7 @@ class CellGrid {
   Vec<dim> displacement(const Vec<dim> &xi, const Vec<dim> &xj) const {
     Vec<dim> r = xj - xi;
     for (int d = 0; d < dim; ++d)
-      if (periodic_[d]) r[d] -= period_[d] * std::round(r[d] / period_[d]);
+      if (periodic_[d]) r[d] -= period_[d] * round_half_away(r[d] / period_[d]);
     return r;
   }
 

@@ -11,9 +11,11 @@ template <int dim, typename F>
 inline void for_each_pair(std::size_t i, const NeighbourList<dim> &list, const CellGrid<dim> &grid,
                           const std::vector<Vec<dim>> &x, double support, F &&f) {
   const double s2 = support * support;
-  for (const std::uint32_t *p = list.begin(i); p != list.end(i); ++p) {
+  const Vec<dim> *positions = x.data();
+  const Vec<dim> xi = positions[i];
+  for (const std::uint32_t *p = list.begin(i), *end = list.end(i); p != end; ++p) {
     const std::uint32_t j = *p;
-    const Vec<dim> r = grid.displacement(x[i], x[j]);
+    const Vec<dim> r = grid.displacement(xi, positions[j]);
     const double d2 = r.squaredNorm();
     if (d2 >= s2) continue;
     f(j, r, std::sqrt(d2));

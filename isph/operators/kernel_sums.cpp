@@ -17,18 +17,73 @@ inline Tensor<dim> gc_term(double Vj, double F_over_r, const Vec<dim> &r) {
   return (Vj * F_over_r) * r * r.transpose();
 }
 
+/// What one fluid particle's pairs sum to.
+template <int dim>
+struct PairSums {
+  double gamma = 0.0;
+  Tensor<dim> B = Tensor<dim>::Zero();
+  Vec<dim> inward = Vec<dim>::Zero();
+  double div = 0.0;
+  Vec<dim> viscous = Vec<dim>::Zero();
+  int count = 0;
+  double nearest_wall = std::numeric_limits<double>::infinity();
+  std::uint32_t wall = 0;
+};
+
+/// Particle i's pair sums, in a function of its own: inlined into the pass, its accumulators lived
+/// on the stack and every pair stored them back.
+template <int dim, bool with_divergence, bool with_viscous>
+[[gnu::noinline]] PairSums<dim> sum_pairs(std::size_t i, const StepContext<dim> &context,
+                                          const NeighbourList<dim> &neighbours, const ParticleSet<dim> &p,
+                                          const StateVelocity<dim> *velocity) {
+  const auto &kernel = context.kernel;
+  // Raw pointers: through the vectors every pair reloaded each array's address.
+  const ParticleKind *kind = p.kind.data();
+  const double *V = p.volume.data();
+  const double *phi = p.volume_fraction.data();
+  const Vec<dim> *u = velocity ? velocity->u.data() : nullptr;
+  const WallState<dim> *walls = velocity ? &velocity->walls : nullptr;
+  const bool weighted = with_viscous && velocity->phi_weighted;
+  const Vec<dim> u_i = velocity ? u[i] : Vec<dim>::Zero();
+  double gamma = V[i] * kernel.W(0.0);
+  Tensor<dim> B = Tensor<dim>::Zero();
+  Vec<dim> inward = Vec<dim>::Zero();
+  double div = 0.0;
+  Vec<dim> viscous = Vec<dim>::Zero();
+  int count = 0;
+  double nearest_wall = std::numeric_limits<double>::infinity();
+  std::uint32_t wall = 0;
+    for_each_pair(i, neighbours, context.grid, p.position, kernel.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
+      const ParticleKind kind_j = kind[j];
+      if (kind_j == ParticleKind::skeleton) return;
+      ++count;
+      const auto [W, F_over_r] = kernel.W_and_F_over_r(d);
+      const double Vj = V[j];
+      gamma += Vj * W;
+      B += gc_term<dim>(Vj, F_over_r, r);
+      if (kind_j == ParticleKind::fluid) {
+        inward += Vj * F_over_r * r;
+        if constexpr (with_divergence) div += divergence_term<dim>(Vj, F_over_r, r, u[j] - u_i);
+        if constexpr (with_viscous) {
+          const double mean_phi = weighted ? 0.5 * (phi[i] + phi[j]) / phi[i] : 1.0;
+          viscous += viscous_term<dim>(Vj, mean_phi, F_over_r, u[j] - u_i);
+        }
+      } else if (is_boundary(kind_j)) {
+        if (d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0) nearest_wall = d, wall = j;
+        if constexpr (with_divergence)
+          div += divergence_term<dim>(Vj, F_over_r, r, walls->u_source[j] - u_i);
+        if constexpr (with_viscous)
+          viscous += viscous_term<dim>(Vj, 1.0, F_over_r, walls->u_ghost[j] - u_i);
+      }
+    });
+  return {gamma, B, inward, div, viscous, count, nearest_wall, wall};
+}
+
 template <int dim, bool with_divergence, bool with_viscous>
 void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &neighbours, const ParticleSet<dim> &p,
                      const GradientCorrection<dim> &gradient_correction, KernelSums<dim> &sums,
                      const StateVelocity<dim> *velocity) {
   const std::size_t n = p.size();
-  const auto &x = p.position;
-  const auto &V = p.volume;
-  const auto &kernel = context.kernel;
-  const auto &phi = p.volume_fraction;
-  const std::vector<Vec<dim>> *u = velocity ? &velocity->u : nullptr;
-  const WallState<dim> *walls = velocity ? &velocity->walls : nullptr;
-  const bool weighted = with_viscous && velocity->phi_weighted;
   // Every entry is written in the loop (the defaults for particles other than fluid): filled
   // beforehand, on one thread, the arrays cost as much as a tenth of the pass.
   sums.shepard.resize(n);
@@ -52,43 +107,17 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
       if constexpr (with_viscous) sums.viscous[i] = Vec<dim>::Zero();
       continue;
     }
-    double gamma = V[i] * kernel.W(0.0);
-    Tensor<dim> B = Tensor<dim>::Zero();
-    Vec<dim> inward = Vec<dim>::Zero();
-    double div = 0.0;
-    Vec<dim> viscous = Vec<dim>::Zero();
-    int count = 0;
-    double nearest_wall = std::numeric_limits<double>::infinity();
-    std::uint32_t wall = 0;
-    for_each_pair(i, neighbours, context.grid, x, kernel.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
-      if (p.kind[j] == ParticleKind::skeleton) return;
-      ++count;
-      gamma += V[j] * kernel.W(d);
-      B += gc_term<dim>(V[j], kernel.F_over_r(d), r);
-      if (p.kind[j] == ParticleKind::fluid) {
-        inward += V[j] * kernel.F_over_r(d) * r;
-        if constexpr (with_divergence) div += divergence_term<dim>(V[j], kernel.F_over_r(d), r, (*u)[j] - (*u)[i]);
-        if constexpr (with_viscous) {
-          const double mean_phi = weighted ? 0.5 * (phi[i] + phi[j]) / phi[i] : 1.0;
-          viscous += viscous_term<dim>(V[j], mean_phi, kernel.F_over_r(d), (*u)[j] - (*u)[i]);
-        }
-      } else if (is_boundary(p.kind[j])) {
-        if (d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0) nearest_wall = d, wall = j;
-        if constexpr (with_divergence)
-          div += divergence_term<dim>(V[j], kernel.F_over_r(d), r, walls->u_source[j] - (*u)[i]);
-        if constexpr (with_viscous)
-          viscous += viscous_term<dim>(V[j], 1.0, kernel.F_over_r(d), walls->u_ghost[j] - (*u)[i]);
-      }
-    });
-    if (std::isfinite(nearest_wall)) add_mirror_images(context, neighbours, p, i, wall, inward);
-    sums.shepard[i] = gamma;
-    sums.neighbour_count[i] = count;
-    sums.lambda_min[i] = smallest_eigenvalue<dim>(B);
-    sums.correction[i] = gradient_correction(B, sums.lambda_min[i]);
+    PairSums<dim> pair = sum_pairs<dim, with_divergence, with_viscous>(i, context, neighbours, p, velocity);
+    Vec<dim> &inward = pair.inward;
+    if (std::isfinite(pair.nearest_wall)) add_mirror_images(context, neighbours, p, i, pair.wall, inward);
+    sums.shepard[i] = pair.gamma;
+    sums.neighbour_count[i] = pair.count;
+    sums.lambda_min[i] = smallest_eigenvalue<dim>(pair.B);
+    sums.correction[i] = gradient_correction(pair.B, sums.lambda_min[i]);
     const double norm = inward.norm();
     sums.normal[i] = norm > 0.0 ? Vec<dim>(-inward / norm) : Vec<dim>::Zero();
-    if constexpr (with_divergence) sums.divergence[i] = div;
-    if constexpr (with_viscous) sums.viscous[i] = viscous;
+    if constexpr (with_divergence) sums.divergence[i] = pair.div;
+    if constexpr (with_viscous) sums.viscous[i] = pair.viscous;
   }
 }
 

@@ -137,7 +137,8 @@ template <int dim>
   const StepState<dim> &s = v.state;
   const WallState<dim> &walls = s.walls;
   const FreeSurface &surface = s.surface;
-  const auto &V = p.volume;
+  const double *V = p.volume.data();
+  const ParticleKind *kind = p.kind.data();
   const std::uint32_t i = particle_of_row_[row];
   const double rho0 = context_.rho0;
   double b = -V[i] * (rho0 / s.dt) * s.source.rhs[i] * s.prediction.drag_factor[i];
@@ -145,11 +146,12 @@ template <int dim>
   Vec<dim> moment = Vec<dim>::Zero();  // m_i = Σ_j V_j c_ij r_ij
   for_each_pair(i, v.neighbours.all(), context_.grid, p.position, context_.kernel.support(),
                 [&](std::uint32_t j, const Vec<dim> &r, double d) {
-                  const bool fluid = p.kind[j] == ParticleKind::fluid;
-                  if (!fluid && !is_boundary(p.kind[j])) return;
-                  const double c = V[i] * V[j] * laplacian_(d);
+                  const bool fluid = kind[j] == ParticleKind::fluid;
+                  if (!fluid && !is_boundary(kind[j])) return;
+                  const double L = laplacian_(d), Vj = V[j];
+                  const double c = V[i] * Vj * L;
                   diagonal += c;
-                  moment += (V[j] * laplacian_(d)) * r;
+                  moment += (Vj * L) * r;
                   if (fluid) {
                     if (!surface.has_equation(j)) {
                       b += c * surface.pressure[j];

@@ -1,6 +1,9 @@
 // The cell-list neighbour search against brute force, with and without periodicity, and the
 // Verlet upkeep (partial refreshes between full builds) against the pairs it must never miss.
 #include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -331,6 +334,25 @@ TEST(CellGrid, PeriodicDisplacementAndWrap) {
   EXPECT_NEAR(grid.wrap(Vec2(1.25, 0.3)).x(), 0.25, 1e-15);
   EXPECT_NEAR(grid.wrap(Vec2(-0.25, 0.3)).x(), 0.75, 1e-15);
   EXPECT_NEAR(grid.wrap(Vec2(-0.25, 0.3)).y(), 0.3, 0.0);
+}
+
+// The minimum image rounds with round_half_away, a call-free std::round: it must be std::round to the
+// bit, halves (away from zero), signed zeros, the last double below a half and the integers beyond
+// 2^52 included, or the periodic pair loops would change.
+TEST(CellGrid, RoundHalfAwayIsStdRoundToTheBit) {
+  std::vector<double> t = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+                           std::nextafter(0.5, 1.0), std::nextafter(-0.5, -1.0), 1e-300, -1e-300, 0.3, -0.3,
+                           0x1p52 - 0.5, -(0x1p52 - 0.5), 0x1p52, 0x1p53 + 2.0, -1e300,
+                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int k = 0; k < 100000; ++k) t.push_back(u(rng));
+  for (int k = -40; k <= 40; ++k) t.push_back(0.25 * k);
+  for (const double x : t) {
+    const double a = round_half_away(x), b = std::round(x);
+    EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << x;
+  }
+  EXPECT_TRUE(std::isnan(round_half_away(std::numeric_limits<double>::quiet_NaN())));
 }
 
 }  // namespace
