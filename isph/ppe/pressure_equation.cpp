@@ -104,7 +104,7 @@ void PressureEquation<dim>::split_by_work(const StepView<dim> &v, int threads, s
 template <int dim>
 void PressureEquation<dim>::assemble_block(const StepView<dim> &v, int first, int last, RowBuffer &buffer) {
   const int rows = static_cast<int>(particle_of_row_.size());
-  if (buffer.slot.size() < static_cast<std::size_t>(rows)) buffer.slot.resize(rows, -1);  // reset to −1 after each row
+  buffer.prepare(rows);
   buffer.columns.clear();
   buffer.values.clear();
   buffer.lengths.clear();
@@ -179,7 +179,7 @@ template <int dim>
   solution_[row] = p.pressure[i];  // warm start from p^k
   const double net = buffer.value[buffer.slot[row]];
   if (!(net > no_equation_fraction * diagonal)) {
-    for (double &x : buffer.value) x = 0.0;
+    std::fill(buffer.value.begin(), buffer.value.begin() + buffer.row_entries, 0.0);
     buffer.value[buffer.slot[row]] = identity_scale_;
     rhs_[row] = 0.0;
     solution_[row] = 0.0;

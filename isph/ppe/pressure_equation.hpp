@@ -58,14 +58,26 @@ class PressureEquation {
     std::vector<int> columns, lengths, slot, touched;
     std::vector<double> values, value;
     std::vector<std::pair<int, double>> entries;
+    int row_entries = 0;  ///< the current row's: touched[0, row_entries), value[0, row_entries)
+    /// Room for any row of a matrix with `rows` rows (its columns are distinct), so that adding an
+    /// entry never grows a vector: a call in the pair loop made it keep its sums on the stack.
+    void prepare(int rows) {
+      if (slot.size() < static_cast<std::size_t>(rows)) slot.resize(rows, -1);  // reset to −1 after each row
+      if (touched.size() < static_cast<std::size_t>(rows)) {
+        touched.resize(rows);
+        value.resize(rows);
+      }
+      row_entries = 0;
+    }
     /// Adds v to the row's entry in `column`.
     void add(int column, double v) {
-      if (slot[column] < 0) {
-        slot[column] = static_cast<int>(touched.size());
-        touched.push_back(column);
-        value.push_back(0.0);
+      int &s = slot[column];
+      if (s < 0) {
+        s = row_entries++;
+        touched[s] = column;
+        value[s] = 0.0;
       }
-      value[slot[column]] += v;
+      value[s] += v;
     }
     /// Appends the row, sorted by column (a canonical row, as Eigen and hypre prefer). The columns
     /// arrive nearly sorted (the neighbour list ascends and rows follow particle order; the
@@ -74,7 +86,7 @@ class PressureEquation {
     /// columns are unique).
     static constexpr int max_descents_for_insertion = 8;
     void finish_row() {
-      const std::size_t n = touched.size();
+      const std::size_t n = row_entries;
       entries.resize(n);
       for (std::size_t k = 0; k < n; ++k) entries[k] = {touched[k], value[k]};
       sort_nearly_sorted(entries.begin(), entries.end(), max_descents_for_insertion);
@@ -84,8 +96,7 @@ class PressureEquation {
         slot[column] = -1;
       }
       lengths.push_back(static_cast<int>(entries.size()));
-      touched.clear();
-      value.clear();
+      row_entries = 0;
     }
   };
 
