@@ -45,6 +45,7 @@ class CellGrid {
   double cell_size(int d) const { return cell_size_[d]; }
   double origin(int d) const { return origin_[d]; }
   bool periodic(int d) const { return periodic_[d]; }
+  bool any_periodic() const { return std::find(periodic_.begin(), periodic_.end(), true) != periodic_.end(); }
   /// True if a ball of this radius around any point of a cell lies in the 3^D cells around it.
   bool within_one_cell(double radius) const {
     for (int d = 0; d < dim; ++d)

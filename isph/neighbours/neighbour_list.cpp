@@ -93,7 +93,7 @@ void NeighbourList<dim>::assemble(const CellGrid<dim> &grid, const std::vector<V
   offsets_.assign(n + 1, 0);
   // Where the radius is within one cell (a full build), the cells searched are those around the
   // particle's own, so consecutive particles of one cell share the gathered candidates.
-  const bool within_one_cell = grid.within_one_cell(radius);
+  const bool within_one_cell = grid.within_one_cell(radius), periodic = grid.any_periodic();
   if (candidates_.size() < static_cast<std::size_t>(omp_get_max_threads())) candidates_.resize(omp_get_max_threads());
   for (auto &c : candidates_) c.valid = false;
 #pragma omp parallel if (n >= parallel_threshold)
@@ -123,10 +123,18 @@ void NeighbourList<dim>::assemble(const CellGrid<dim> &grid, const std::vector<V
           list.resize(first + m);
           std::uint32_t *out = list.data() + first;
           std::size_t kept = 0;
-          for (std::size_t c = 0; c < m; ++c) {
-            const std::uint32_t j = candidates.id[c];
-            out[kept] = j;
-            kept += (j != i) & (grid.displacement(xi, candidates.x[c]).squaredNorm() < r2);
+          const std::uint32_t *id = candidates.id.data();
+          const Vec<dim> *xc = candidates.x.data();
+          if (periodic) {
+            for (std::size_t c = 0; c < m; ++c) {
+              out[kept] = id[c];
+              kept += (id[c] != i) & (grid.displacement(xi, xc[c]).squaredNorm() < r2);
+            }
+          } else {  // the loop without the minimum image's code is the tighter one
+            for (std::size_t c = 0; c < m; ++c) {
+              out[kept] = id[c];
+              kept += (id[c] != i) & ((xc[c] - xi).squaredNorm() < r2);
+            }
           }
           list.resize(first + kept);
           // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
