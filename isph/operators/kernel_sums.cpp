@@ -30,8 +30,8 @@ struct PairSums {
   std::uint32_t wall = 0;
 };
 
-/// Particle i's pair sums, in a function of its own: inlined into the pass, its accumulators lived
-/// on the stack and every pair stored them back.
+/// Particle i's pair sums, one kernel evaluation a pair (kept out of line, as measured at stop 29 of
+/// docs/performance.md).
 template <int dim, bool with_divergence, bool with_viscous>
 [[gnu::noinline]] PairSums<dim> sum_pairs(std::size_t i, const StepContext<dim> &context,
                                           const NeighbourList<dim> &neighbours, const ParticleSet<dim> &p,
@@ -53,29 +53,29 @@ template <int dim, bool with_divergence, bool with_viscous>
   int count = 0;
   double nearest_wall = std::numeric_limits<double>::infinity();
   std::uint32_t wall = 0;
-    for_each_pair(i, neighbours, context.grid, p.position, kernel.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
-      const ParticleKind kind_j = kind[j];
-      if (kind_j == ParticleKind::skeleton) return;
-      ++count;
-      const auto [W, F_over_r] = kernel.W_and_F_over_r(d);
-      const double Vj = V[j];
-      gamma += Vj * W;
-      B += gc_term<dim>(Vj, F_over_r, r);
-      if (kind_j == ParticleKind::fluid) {
-        inward += Vj * F_over_r * r;
-        if constexpr (with_divergence) div += divergence_term<dim>(Vj, F_over_r, r, u[j] - u_i);
-        if constexpr (with_viscous) {
-          const double mean_phi = weighted ? 0.5 * (phi[i] + phi[j]) / phi[i] : 1.0;
-          viscous += viscous_term<dim>(Vj, mean_phi, F_over_r, u[j] - u_i);
-        }
-      } else if (is_boundary(kind_j)) {
-        if (d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0) nearest_wall = d, wall = j;
-        if constexpr (with_divergence)
-          div += divergence_term<dim>(Vj, F_over_r, r, walls->u_source[j] - u_i);
-        if constexpr (with_viscous)
-          viscous += viscous_term<dim>(Vj, 1.0, F_over_r, walls->u_ghost[j] - u_i);
+  for_each_pair(i, neighbours, context.grid, p.position, kernel.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
+    const ParticleKind kind_j = kind[j];
+    if (kind_j == ParticleKind::skeleton) return;
+    ++count;
+    const auto [W, F_over_r] = kernel.W_and_F_over_r(d);
+    const double Vj = V[j];
+    gamma += Vj * W;
+    B += gc_term<dim>(Vj, F_over_r, r);
+    if (kind_j == ParticleKind::fluid) {
+      inward += Vj * F_over_r * r;
+      if constexpr (with_divergence) div += divergence_term<dim>(Vj, F_over_r, r, u[j] - u_i);
+      if constexpr (with_viscous) {
+        const double mean_phi = weighted ? 0.5 * (phi[i] + phi[j]) / phi[i] : 1.0;
+        viscous += viscous_term<dim>(Vj, mean_phi, F_over_r, u[j] - u_i);
       }
-    });
+    } else if (is_boundary(kind_j)) {
+      if (d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0) nearest_wall = d, wall = j;
+      if constexpr (with_divergence)
+        div += divergence_term<dim>(Vj, F_over_r, r, walls->u_source[j] - u_i);
+      if constexpr (with_viscous)
+        viscous += viscous_term<dim>(Vj, 1.0, F_over_r, walls->u_ghost[j] - u_i);
+    }
+  });
   return {gamma, B, inward, div, viscous, count, nearest_wall, wall};
 }
 
