@@ -1,6 +1,8 @@
 #include "isph/operators/kernel_sums.hpp"
 
+#include <cmath>
 #include <limits>
+#include <vector>
 
 #include "isph/boundaries/wall_mirror.hpp"
 #include "isph/neighbours/pair_loop.hpp"
@@ -16,6 +18,13 @@ template <int dim>
 inline Tensor<dim> gc_term(double Vj, double F_over_r, const Vec<dim> &r) {
   return (Vj * F_over_r) * r * r.transpose();
 }
+
+/// One pair's displacement, its square and length, and the kernel's W and F/r there.
+template <int dim>
+struct PairGeometry {
+  Vec<dim> r;
+  double d2, d, W, F_over_r;
+};
 
 /// What one fluid particle's pairs sum to.
 template <int dim>
@@ -53,11 +62,33 @@ template <int dim, bool with_divergence, bool with_viscous>
   int count = 0;
   double nearest_wall = std::numeric_limits<double>::infinity();
   std::uint32_t wall = 0;
-  for_each_pair(i, neighbours, context.grid, p.position, kernel.support(), [&](std::uint32_t j, const Vec<dim> &r, double d) {
+  // First the pairs' geometry and kernel values, a loop without branches whose iterations do not
+  // wait for each other; then the sums, in the list's order.
+  thread_local std::vector<PairGeometry<dim>> pairs;
+  const std::uint32_t *list = neighbours.begin(i);
+  const std::size_t m = static_cast<std::size_t>(neighbours.end(i) - list);
+  if (pairs.size() < m) pairs.resize(m);
+  const Vec<dim> *x = p.position.data();
+  const Vec<dim> x_i = x[i];
+  const double s2 = kernel.support() * kernel.support();
+  for (std::size_t k = 0; k < m; ++k) {
+    PairGeometry<dim> &g = pairs[k];
+    g.r = context.grid.displacement(x_i, x[list[k]]);
+    g.d2 = g.r.squaredNorm();
+    g.d = std::sqrt(g.d2);
+    const auto both = kernel.W_and_F_over_r(g.d);
+    g.W = both.W;
+    g.F_over_r = both.F_over_r;
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    const PairGeometry<dim> &g = pairs[k];
+    if (g.d2 >= s2) continue;
+    const std::uint32_t j = list[k];
+    const Vec<dim> &r = g.r;
+    const double d = g.d, W = g.W, F_over_r = g.F_over_r;
     const ParticleKind kind_j = kind[j];
-    if (kind_j == ParticleKind::skeleton) return;
+    if (kind_j == ParticleKind::skeleton) continue;
     ++count;
-    const auto [W, F_over_r] = kernel.W_and_F_over_r(d);
     const double Vj = V[j];
     gamma += Vj * W;
     B += gc_term<dim>(Vj, F_over_r, r);
@@ -75,7 +106,7 @@ template <int dim, bool with_divergence, bool with_viscous>
       if constexpr (with_viscous)
         viscous += viscous_term<dim>(Vj, 1.0, F_over_r, walls->u_ghost[j] - u_i);
     }
-  });
+  }
   return {gamma, B, inward, div, viscous, count, nearest_wall, wall};
 }
 
