@@ -30,11 +30,7 @@ class WendlandQuintic {
   double h() const { return h_; }
   double support() const { return support_; }
 
-  double W(double r) const {
-    if (r >= support_) return 0.0;
-    const auto [q, s] = q_and_s(r);
-    return alpha_ * s * s * s * s * (2.0 * q + 1.0);
-  }
+  double W(double r) const { return W_and_F_over_r(r).W; }
 
   /// dW/dr = (α/h)(−5q)(1 − q/2)³ (formulation §6.2).
   double dW(double r) const { return -F(r); }
@@ -47,13 +43,10 @@ class WendlandQuintic {
   }
 
   /// F/r = −(1/r) dW/dr = (α/h²) 5 (1 − q/2)³, finite at r = 0.
-  double F_over_r(double r) const {
-    if (r >= support_) return 0.0;
-    const auto [q, s] = q_and_s(r);
-    return F_over_r_scale_ * s * s * s;
-  }
+  double F_over_r(double r) const { return W_and_F_over_r(r).F_over_r; }
 
-  /// W and F/r of one pair from one q: each the same number as its own function gives.
+  /// W and F/r from one q (a pair loop needs both; formed apart, q and the support test were
+  /// repeated for each).
   struct WAndFOverR {
     double W, F_over_r;
   };

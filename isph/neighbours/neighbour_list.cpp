@@ -125,17 +125,17 @@ void NeighbourList<dim>::assemble(const CellGrid<dim> &grid, const std::vector<V
           std::size_t kept = 0;
           const std::uint32_t *id = candidates.id.data();
           const Vec<dim> *xc = candidates.x.data();
-          if (periodic) {
+          auto keep_within = [&](auto &&displacement) {
             for (std::size_t c = 0; c < m; ++c) {
               out[kept] = id[c];
-              kept += (id[c] != i) & (grid.displacement(xi, xc[c]).squaredNorm() < r2);
+              kept += (id[c] != i) & (displacement(xc[c]).squaredNorm() < r2);
             }
-          } else {  // the loop without the minimum image's code is the tighter one
-            for (std::size_t c = 0; c < m; ++c) {
-              out[kept] = id[c];
-              kept += (id[c] != i) & ((xc[c] - xi).squaredNorm() < r2);
-            }
-          }
+          };
+          // Without the minimum image's code where nothing is periodic: the tighter loop.
+          if (periodic)
+            keep_within([&](const Vec<dim> &xj) { return grid.displacement(xi, xj); });
+          else
+            keep_within([&](const Vec<dim> &xj) -> Vec<dim> { return xj - xi; });
           list.resize(first + kept);
           // Ascending j: pair sums then do not depend on when the list was built (pairs beyond the
           // support add nothing), which keeps restarts bit-identical. The cells came in key order,

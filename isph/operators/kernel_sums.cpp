@@ -26,17 +26,17 @@ struct PairGeometry {
   double d2, d, W, F_over_r;
 };
 
-/// What one fluid particle's pairs sum to.
+/// What one fluid particle's pairs sum to (formed by sum_pairs).
 template <int dim>
 struct PairSums {
-  double gamma = 0.0;
-  Tensor<dim> B = Tensor<dim>::Zero();
-  Vec<dim> inward = Vec<dim>::Zero();
-  double div = 0.0;
-  Vec<dim> viscous = Vec<dim>::Zero();
-  int count = 0;
-  double nearest_wall = std::numeric_limits<double>::infinity();
-  std::uint32_t wall = 0;
+  double gamma;
+  Tensor<dim> B;
+  Vec<dim> inward;
+  double div;
+  Vec<dim> viscous;
+  int count;
+  double nearest_wall;
+  std::uint32_t wall;
 };
 
 /// Particle i's pair sums, one kernel evaluation a pair (kept out of line, as measured at stop 29 of
@@ -62,8 +62,8 @@ template <int dim, bool with_divergence, bool with_viscous>
   int count = 0;
   double nearest_wall = std::numeric_limits<double>::infinity();
   std::uint32_t wall = 0;
-  // First the pairs' geometry and kernel values, a loop without branches whose iterations do not
-  // wait for each other; then the sums, in the list's order.
+  // First the pairs' geometry and kernel values, a loop whose iterations do not wait for each
+  // other; then the sums over the pairs within the support, in the list's order.
   thread_local std::vector<PairGeometry<dim>> pairs;
   const std::uint32_t *list = neighbours.begin(i);
   const std::size_t m = static_cast<std::size_t>(neighbours.end(i) - list);

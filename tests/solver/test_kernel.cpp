@@ -82,19 +82,6 @@ TEST(WendlandKernel, IsExactlyZeroAtTheSupportWhateverTheRoundingOfQ) {
   }
 }
 
-// The pair loops take W and F/r from one evaluation: the same numbers as the two functions.
-TEST(WendlandKernel, WAndFOverRFromOneEvaluationAreTheFunctionsToTheBit) {
-  for (const double h : {0.013, 0.0173, 0.5}) {
-    const WendlandQuintic<2> k(h);
-    for (int n = 0; n <= 2200; ++n) {
-      const double r = k.support() * n / 2000.0;
-      const auto both = k.W_and_F_over_r(r);
-      EXPECT_EQ(both.W, k.W(r)) << r;
-      EXPECT_EQ(both.F_over_r, k.F_over_r(r)) << r;
-    }
-  }
-}
-
 TEST(WendlandKernel, HlFactorSigns) {
   // formulation §6.3: 2-D f ≥ 0 everywhere; 3-D f < 0 for q < 1/2.
   const WendlandQuintic<2> k2(1.0);
