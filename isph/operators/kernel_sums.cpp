@@ -40,8 +40,8 @@ struct PairSums {
 };
 
 /// Particle i's pair sums, one kernel evaluation a pair (kept out of line, as measured at stop 29 of
-/// docs/performance.md).
-template <int dim, bool with_divergence, bool with_viscous>
+/// docs/performance.md). Without the geometry, B, the normal's pull and the count stay zero.
+template <int dim, bool with_divergence, bool with_viscous, bool with_geometry>
 [[gnu::noinline]] PairSums<dim> sum_pairs(std::size_t i, const StepContext<dim> &context,
                                           const NeighbourList<dim> &neighbours, const ParticleSet<dim> &p,
                                           const StateVelocity<dim> *velocity) {
@@ -88,19 +88,20 @@ template <int dim, bool with_divergence, bool with_viscous>
     const double d = g.d, W = g.W, F_over_r = g.F_over_r;
     const ParticleKind kind_j = kind[j];
     if (kind_j == ParticleKind::skeleton) continue;
-    ++count;
+    if constexpr (with_geometry) ++count;
     const double Vj = V[j];
     gamma += Vj * W;
-    B += gc_term<dim>(Vj, F_over_r, r);
+    if constexpr (with_geometry) B += gc_term<dim>(Vj, F_over_r, r);
     if (kind_j == ParticleKind::fluid) {
-      inward += Vj * F_over_r * r;
+      if constexpr (with_geometry) inward += Vj * F_over_r * r;
       if constexpr (with_divergence) div += divergence_term<dim>(Vj, F_over_r, r, u[j] - u_i);
       if constexpr (with_viscous) {
         const double mean_phi = weighted ? 0.5 * (phi[i] + phi[j]) / phi[i] : 1.0;
         viscous += viscous_term<dim>(Vj, mean_phi, F_over_r, u[j] - u_i);
       }
     } else if (is_boundary(kind_j)) {
-      if (d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0) nearest_wall = d, wall = j;
+      if constexpr (with_geometry)
+        if (d < nearest_wall && p.wall_normal[j].squaredNorm() > 0.0) nearest_wall = d, wall = j;
       if constexpr (with_divergence)
         div += divergence_term<dim>(Vj, F_over_r, r, walls->u_source[j] - u_i);
       if constexpr (with_viscous)
@@ -110,7 +111,7 @@ template <int dim, bool with_divergence, bool with_viscous>
   return {gamma, B, inward, div, viscous, count, nearest_wall, wall};
 }
 
-template <int dim, bool with_divergence, bool with_viscous>
+template <int dim, bool with_divergence, bool with_viscous, bool with_geometry>
 void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &neighbours, const ParticleSet<dim> &p,
                      const GradientCorrection<dim> &gradient_correction, KernelSums<dim> &sums,
                      const StateVelocity<dim> *velocity) {
@@ -118,10 +119,12 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
   // Every entry is written in the loop (the defaults for particles other than fluid): filled
   // beforehand, on one thread, the arrays cost as much as a tenth of the pass.
   sums.shepard.resize(n);
-  sums.correction.resize(n);
-  sums.lambda_min.resize(n);
-  sums.normal.resize(n);
-  sums.neighbour_count.resize(n);
+  if constexpr (with_geometry) {
+    sums.correction.resize(n);
+    sums.lambda_min.resize(n);
+    sums.normal.resize(n);
+    sums.neighbour_count.resize(n);
+  }
   if constexpr (with_divergence) sums.divergence.resize(n);
   else sums.divergence.clear();
   if constexpr (with_viscous) sums.viscous.resize(n);
@@ -130,26 +133,40 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) {
       sums.shepard[i] = 0.0;
-      sums.correction[i] = Tensor<dim>::Identity();
-      sums.lambda_min[i] = 1.0;
-      sums.normal[i] = Vec<dim>::Zero();
-      sums.neighbour_count[i] = 0;
+      if constexpr (with_geometry) {
+        sums.correction[i] = Tensor<dim>::Identity();
+        sums.lambda_min[i] = 1.0;
+        sums.normal[i] = Vec<dim>::Zero();
+        sums.neighbour_count[i] = 0;
+      }
       if constexpr (with_divergence) sums.divergence[i] = 0.0;
       if constexpr (with_viscous) sums.viscous[i] = Vec<dim>::Zero();
       continue;
     }
-    PairSums<dim> pair = sum_pairs<dim, with_divergence, with_viscous>(i, context, neighbours, p, velocity);
-    Vec<dim> &inward = pair.inward;
-    if (std::isfinite(pair.nearest_wall)) add_mirror_images(context, neighbours, p, i, pair.wall, inward);
+    PairSums<dim> pair = sum_pairs<dim, with_divergence, with_viscous, with_geometry>(i, context, neighbours, p, velocity);
     sums.shepard[i] = pair.gamma;
-    sums.neighbour_count[i] = pair.count;
-    sums.lambda_min[i] = smallest_eigenvalue<dim>(pair.B);
-    sums.correction[i] = gradient_correction(pair.B, sums.lambda_min[i]);
-    const double norm = inward.norm();
-    sums.normal[i] = norm > 0.0 ? Vec<dim>(-inward / norm) : Vec<dim>::Zero();
+    if constexpr (with_geometry) {
+      Vec<dim> &inward = pair.inward;
+      if (std::isfinite(pair.nearest_wall)) add_mirror_images(context, neighbours, p, i, pair.wall, inward);
+      sums.neighbour_count[i] = pair.count;
+      sums.lambda_min[i] = smallest_eigenvalue<dim>(pair.B);
+      sums.correction[i] = gradient_correction(pair.B, sums.lambda_min[i]);
+      const double norm = inward.norm();
+      sums.normal[i] = norm > 0.0 ? Vec<dim>(-inward / norm) : Vec<dim>::Zero();
+    }
     if constexpr (with_divergence) sums.divergence[i] = pair.div;
     if constexpr (with_viscous) sums.viscous[i] = pair.viscous;
   }
+}
+
+template <int dim, bool with_divergence, bool with_viscous>
+void kernel_sum_pass_choosing_geometry(bool with_geometry, const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
+                     const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
+                     KernelSums<dim> &sums, const StateVelocity<dim> *velocity) {
+  if (with_geometry)
+    kernel_sum_pass<dim, with_divergence, with_viscous, true>(context, neighbours, p, gradient_correction, sums, velocity);
+  else
+    kernel_sum_pass<dim, with_divergence, with_viscous, false>(context, neighbours, p, gradient_correction, sums, velocity);
 }
 
 }  // namespace
@@ -157,16 +174,16 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
 template <int dim>
 void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
                          const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
-                         KernelSums<dim> &sums, const StateVelocity<dim> *velocity) {
+                         KernelSums<dim> &sums, const StateVelocity<dim> *velocity, bool with_geometry) {
   const bool divergence = velocity && velocity->with_divergence, viscous = velocity && velocity->with_viscous;
   if (divergence && viscous)
-    kernel_sum_pass<dim, true, true>(context, neighbours, p, gradient_correction, sums, velocity);
+    kernel_sum_pass_choosing_geometry<dim, true, true>(with_geometry, context, neighbours, p, gradient_correction, sums, velocity);
   else if (divergence)
-    kernel_sum_pass<dim, true, false>(context, neighbours, p, gradient_correction, sums, velocity);
+    kernel_sum_pass_choosing_geometry<dim, true, false>(with_geometry, context, neighbours, p, gradient_correction, sums, velocity);
   else if (viscous)
-    kernel_sum_pass<dim, false, true>(context, neighbours, p, gradient_correction, sums, velocity);
+    kernel_sum_pass_choosing_geometry<dim, false, true>(with_geometry, context, neighbours, p, gradient_correction, sums, velocity);
   else
-    kernel_sum_pass<dim, false, false>(context, neighbours, p, gradient_correction, sums, nullptr);
+    kernel_sum_pass_choosing_geometry<dim, false, false>(with_geometry, context, neighbours, p, gradient_correction, sums, nullptr);
 }
 
 template <int dim>
@@ -178,7 +195,7 @@ void density_deviation(const KernelSums<dim> &sums, const ParticleSet<dim> &p, c
 }
 
 template void compute_kernel_sums(const StepContext<2> &, const NeighbourList<2> &, const ParticleSet<2> &,
-                                  const GradientCorrection<2> &, KernelSums<2> &, const StateVelocity<2> *);
+                                  const GradientCorrection<2> &, KernelSums<2> &, const StateVelocity<2> *, bool);
 template void density_deviation(const KernelSums<2> &, const ParticleSet<2> &, const LatticeTable &,
                                 std::vector<double> &);
 

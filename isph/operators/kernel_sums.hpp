@@ -4,7 +4,8 @@
 // B_i = Σ_j V_j F_ij r_ij e_ij ⊗ e_ij (≈ I inside the fluid) with its smallest eigenvalue, the
 // gradient correction L_i the GC scheme makes of it, the outward surface normal −Σ V F e/|·| (walls
 // as mirrors, boundaries/wall_mirror.hpp) and the number of neighbours within the support.
-// λ_min(B_i) is also the free-surface indicator (formulation §12.3): computed once per state.
+// λ_min(B_i) is also the free-surface indicator (formulation §12.3). The geometry (B_i, L_i, the
+// normal, the count) is read at state * only, so state k's pass leaves it out.
 // The same pass forms the velocity divergence of the state's velocity (operators/
 // velocity_divergence.hpp: the HS source at state *, the ECS input at state k) and, at state k, the
 // predictor's viscous sum (operators/viscous_term.hpp), which read the same pairs and the same F_ij:
@@ -49,11 +50,14 @@ struct StateVelocity {
 };
 
 /// With a velocity, also its divergence (equal to velocity_divergence's to the bit) and, if asked,
-/// its viscous sum (equal to the predictor's own loop's).
+/// its viscous sum (equal to the predictor's own loop's). Without the geometry (state k, where only
+/// Γ, the divergence and the viscous sum are read) B_i is not formed and correction, lambda_min,
+/// normal and neighbour_count are left as they were.
 template <int dim>
 void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
                          const ParticleSet<dim> &particles, const GradientCorrection<dim> &correction,
-                         KernelSums<dim> &sums, const StateVelocity<dim> *velocity = nullptr);
+                         KernelSums<dim> &sums, const StateVelocity<dim> *velocity = nullptr,
+                         bool with_geometry = true);
 
 /// The relative density deviation ε_i = Γ_i/Γ_lat(φ_i) − 1 of every fluid particle (0 elsewhere;
 /// formulation §8.4).

@@ -160,8 +160,9 @@ void IsphSolver<dim>::evaluate_porous(const std::vector<Vec<dim>> &u_kinematic) 
 }
 
 /// The porous state, the wall extrapolation and the kernel sums of the current positions, with the
-/// divergence of u_source where a scheme reads it (the ECS input at state k, the HS source at state *)
-/// and, at state k, the walls' ghost velocities and the predictor's viscous sum.
+/// divergence of u_source where a scheme reads it (the ECS input at state k, the HS source at state *);
+/// at state k the walls' ghost velocities and the predictor's viscous sum, at state * the geometry
+/// (B, the gradient correction, the normal) that the surface detection and the corrector read.
 template <int dim>
 void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, const std::vector<Vec<dim>> &u_kinematic,
                                      PositionState state, StepReport &report) {
@@ -173,7 +174,7 @@ void IsphSolver<dim>::evaluate_state(const std::vector<Vec<dim>> &u_source, cons
   extrapolate_to_walls(context_, neighbours_.all(), particles_, u_source, u_kinematic, at_k, state_.walls);
   const StateVelocity<dim> velocity{u_source, state_.walls, schemes_.read_divergence(state), at_k,
                                     context_.settings.phi_weighted_viscosity};
-  compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums, &velocity);
+  compute_kernel_sums(context_, neighbours_.all(), particles_, gradient_correction_, state_.sums, &velocity, !at_k);
 }
 
 template <int dim>

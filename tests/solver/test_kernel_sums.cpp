@@ -2,7 +2,7 @@
 // traversal as the sums (operators/kernel_sums.hpp). The divergence must equal velocity_divergence
 // (which the post-projection diagnostic still uses) and the viscous sum the predictor's own loop of
 // before the fusion (kept here as the reference), to the bit; asking for either must leave the sums
-// unchanged. On the two-layer column (φ = 0.41 under 0.8, walls all round) with random velocities,
+// unchanged, and leaving out the geometry (state k) must change nothing else. On the two-layer column (φ = 0.41 under 0.8, walls all round) with random velocities,
 // so that the φ weighting, the skeleton's exclusion and the walls' two velocities all matter.
 #include <random>
 
@@ -85,6 +85,26 @@ TEST(KernelSums, TheFusedSumsAreTheSeparateLoopsBitForBit) {
     }
   }
   EXPECT_TRUE(plain.divergence.empty() && plain.viscous.empty());
+
+  // Without the geometry (state k) the same Γ, divergence and viscous sum; the geometry's arrays
+  // are left as they were (here marked, so that a write to any of them shows).
+  const StateVelocity<2> k{u, walls, true, true, false};
+  KernelSums<2> with_geometry, without_geometry;
+  compute_kernel_sums(context, search.all(), p, GradientCorrection<2>{}, with_geometry, &k);
+  without_geometry.correction.assign(p.size(), 3.0 * Tensor<2>::Identity());
+  without_geometry.lambda_min.assign(p.size(), -7.0);
+  without_geometry.normal.assign(p.size(), Vec2(5.0, 6.0));
+  without_geometry.neighbour_count.assign(p.size(), -1);
+  compute_kernel_sums(context, search.all(), p, GradientCorrection<2>{}, without_geometry, &k, false);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(without_geometry.shepard[i], with_geometry.shepard[i]) << "particle " << i;
+    ASSERT_EQ(without_geometry.divergence[i], with_geometry.divergence[i]) << "particle " << i;
+    ASSERT_EQ(without_geometry.viscous[i], with_geometry.viscous[i]) << "particle " << i;
+    ASSERT_EQ(without_geometry.correction[i], 3.0 * Tensor<2>::Identity());
+    ASSERT_EQ(without_geometry.lambda_min[i], -7.0);
+    ASSERT_EQ(without_geometry.normal[i], Vec2(5.0, 6.0));
+    ASSERT_EQ(without_geometry.neighbour_count[i], -1);
+  }
   EXPECT_GT(fluid, 500u);
   EXPECT_GT(porous, fluid / 4);  // the layer is part of the test
 }
