@@ -118,10 +118,8 @@ class PressureEquation {
   std::vector<double> rhs_, solution_;
   std::vector<std::uint8_t> anchored_;  ///< the row sees a known pressure (directly or via a wall)
   std::vector<RowBuffer> buffers_;
-  struct alignas(64) FloodQueue {  ///< per thread, kept between steps (see RowBuffer)
-    std::vector<int> rows;
-  };
-  std::vector<FloodQueue> flood_queues_;
+  std::vector<std::uint8_t> reached_;  ///< pin_floating_components' marks, kept between steps
+  std::vector<int> reach_stack_;
 };
 
 }  // namespace isph
