@@ -144,8 +144,12 @@ template <int dim>
   double b = -V[i] * (rho0 / s.dt) * s.source.rhs[i] * s.prediction.drag_factor[i];
   double diagonal = 0.0;
   Vec<dim> moment = Vec<dim>::Zero();  // m_i = Σ_j V_j c_ij r_ij
+  // The diagonal's slot is made (at 0) before the first neighbour after i, so that a row without
+  // walls arrives in column order; its value is the same sum, in the same order.
+  bool diagonal_placed = false;
   for_each_pair(i, v.neighbours.all(), context_.grid, p.position, context_.kernel.support(),
                 [&](std::uint32_t j, const Vec<dim> &r, double d) {
+                  if (!diagonal_placed && j > i) buffer.add(row, 0.0), diagonal_placed = true;
                   const bool fluid = kind[j] == ParticleKind::fluid;
                   if (!fluid && !is_boundary(kind[j])) return;
                   const double L = laplacian_(d), Vj = V[j];

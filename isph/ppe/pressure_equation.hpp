@@ -80,13 +80,25 @@ class PressureEquation {
       value[s] += v;
     }
     /// Appends the row, sorted by column (a canonical row, as Eigen and hypre prefer). The columns
-    /// arrive nearly sorted (the neighbour list ascends and rows follow particle order; the
-    /// diagonal and the wall stencils' new columns come last), so an insertion sort does it in
-    /// about one pass; a row with more adjacent descents goes to std::sort (the same result:
-    /// columns are unique).
+    /// arrive sorted where the row has no wall (the neighbour list ascends, rows follow particle
+    /// order and the diagonal's slot is made where it belongs), else nearly sorted (the wall
+    /// stencils' new columns), so an insertion sort does it in about one pass; a row with more
+    /// adjacent descents goes to std::sort (the same result: columns are unique).
     static constexpr int max_descents_for_insertion = 8;
     void finish_row() {
       const std::size_t n = row_entries;
+      std::size_t ascending = 1;
+      while (ascending < n && touched[ascending - 1] < touched[ascending]) ++ascending;
+      if (ascending >= n) {  // in order already
+        for (std::size_t k = 0; k < n; ++k) {
+          columns.push_back(touched[k]);
+          values.push_back(value[k]);
+          slot[touched[k]] = -1;
+        }
+        lengths.push_back(static_cast<int>(n));
+        row_entries = 0;
+        return;
+      }
       entries.resize(n);
       for (std::size_t k = 0; k < n; ++k) entries[k] = {touched[k], value[k]};
       sort_nearly_sorted(entries.begin(), entries.end(), max_descents_for_insertion);
