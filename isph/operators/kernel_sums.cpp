@@ -143,7 +143,8 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
       if constexpr (with_viscous) sums.viscous[i] = Vec<dim>::Zero();
       continue;
     }
-    PairSums<dim> pair = sum_pairs<dim, with_divergence, with_viscous, with_geometry>(i, context, neighbours, p, velocity);
+    PairSums<dim> pair =
+        sum_pairs<dim, with_divergence, with_viscous, with_geometry>(i, context, neighbours, p, velocity);
     sums.shepard[i] = pair.gamma;
     if constexpr (with_geometry) {
       Vec<dim> &inward = pair.inward;
@@ -159,14 +160,15 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
   }
 }
 
+/// kernel_sum_pass with the geometry chosen at run time.
 template <int dim, bool with_divergence, bool with_viscous>
-void kernel_sum_pass_choosing_geometry(bool with_geometry, const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
-                     const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
-                     KernelSums<dim> &sums, const StateVelocity<dim> *velocity) {
+void kernel_sum_pass(bool with_geometry, const StepContext<dim> &context, const NeighbourList<dim> &neighbours,
+                     const ParticleSet<dim> &p, const GradientCorrection<dim> &correction, KernelSums<dim> &sums,
+                     const StateVelocity<dim> *velocity) {
   if (with_geometry)
-    kernel_sum_pass<dim, with_divergence, with_viscous, true>(context, neighbours, p, gradient_correction, sums, velocity);
+    kernel_sum_pass<dim, with_divergence, with_viscous, true>(context, neighbours, p, correction, sums, velocity);
   else
-    kernel_sum_pass<dim, with_divergence, with_viscous, false>(context, neighbours, p, gradient_correction, sums, velocity);
+    kernel_sum_pass<dim, with_divergence, with_viscous, false>(context, neighbours, p, correction, sums, velocity);
 }
 
 }  // namespace
@@ -176,14 +178,15 @@ void compute_kernel_sums(const StepContext<dim> &context, const NeighbourList<di
                          const ParticleSet<dim> &p, const GradientCorrection<dim> &gradient_correction,
                          KernelSums<dim> &sums, const StateVelocity<dim> *velocity, bool with_geometry) {
   const bool divergence = velocity && velocity->with_divergence, viscous = velocity && velocity->with_viscous;
+  const auto &c = gradient_correction;
   if (divergence && viscous)
-    kernel_sum_pass_choosing_geometry<dim, true, true>(with_geometry, context, neighbours, p, gradient_correction, sums, velocity);
+    kernel_sum_pass<dim, true, true>(with_geometry, context, neighbours, p, c, sums, velocity);
   else if (divergence)
-    kernel_sum_pass_choosing_geometry<dim, true, false>(with_geometry, context, neighbours, p, gradient_correction, sums, velocity);
+    kernel_sum_pass<dim, true, false>(with_geometry, context, neighbours, p, c, sums, velocity);
   else if (viscous)
-    kernel_sum_pass_choosing_geometry<dim, false, true>(with_geometry, context, neighbours, p, gradient_correction, sums, velocity);
+    kernel_sum_pass<dim, false, true>(with_geometry, context, neighbours, p, c, sums, velocity);
   else
-    kernel_sum_pass_choosing_geometry<dim, false, false>(with_geometry, context, neighbours, p, gradient_correction, sums, nullptr);
+    kernel_sum_pass<dim, false, false>(with_geometry, context, neighbours, p, c, sums, nullptr);
 }
 
 template <int dim>

@@ -9,7 +9,7 @@
 
 namespace isph {
 
-/// Marks in `reached` (1) every row that a marked row (nonzero) reaches. Sweeps in row order,
+/// Marks in `reached` (0 or 1 a row) every row that a marked row reaches. Sweeps in row order,
 /// alternating in direction, follow the marked rows' columns: rows are spatially sorted, so a
 /// sweep marks most rows before it arrives at them and reads their columns as a stream. Each
 /// reached row's columns are read once; the result is the closure whatever order the rows are in.
