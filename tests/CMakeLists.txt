@@ -26,7 +26,8 @@ isph_test(test_coupling
 
 isph_test(test_solver
   SOURCES solver/test_kernel.cpp solver/test_neighbours.cpp solver/test_linear_solvers.cpp
-          solver/test_pressure_equation.cpp solver/test_pattern_reach.cpp solver/test_state_check.cpp solver/test_probes.cpp
+          solver/test_pressure_equation.cpp solver/test_pattern_reach.cpp solver/test_state_check.cpp
+          solver/test_probes.cpp
           solver/test_open_boundaries.cpp solver/test_kernel_sums.cpp solver/test_threaded_amg.cpp
           io/test_particle_fields.cpp
   LIBRARIES isph_solver isph_setup isph_io isph_run)

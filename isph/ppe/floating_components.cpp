@@ -13,25 +13,24 @@ void PressureEquation<dim>::pin_floating_components(const StepView<dim> &v) {
   const int rows = matrix_.rows;
   // The pattern is structurally symmetric (a wall links i to f and f back to i), so following
   // columns from the anchored rows finds everything they determine.
-  std::vector<std::uint8_t> &reached = reached_;
-  reached.assign(anchored_.begin(), anchored_.end());
-  close_reached(matrix_, reached, reach_stack_);
+  reached_.assign(anchored_.begin(), anchored_.end());
+  close_reached(matrix_, reached_, reach_stack_);
   // Remove the open-only part of the source as it was added: −V_i (ρ_0/Δt) (1 + Δt c_i) S_i.
   const double rho0 = context_.rho0, dt = v.state.dt;
   for (int r = 0; r < rows; ++r)
-    if (!reached[r]) {
+    if (!reached_[r]) {
       const std::uint32_t i = particle_of_row_[r];
       rhs_[r] += v.particles.volume[i] * (rho0 / dt) * v.state.source.open_only[i] * v.state.prediction.drag_factor[i];
     }
   for (int r = 0; r < rows; ++r) {
-    if (reached[r]) continue;
+    if (reached_[r]) continue;
     for (int k = matrix_.row_offsets[r]; k < matrix_.row_offsets[r + 1]; ++k)
       matrix_.values[k] = matrix_.columns[k] == r ? identity_scale_ : 0.0;
     rhs_[r] = 0.0;
     solution_[r] = 0.0;
-    reached[r] = 1;
+    reached_[r] = 1;
     reach_stack_.assign(1, r);
-    follow_from(matrix_, reached, reach_stack_);
+    follow_from(matrix_, reached_, reach_stack_);
   }
 }
 

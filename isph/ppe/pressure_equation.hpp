@@ -18,6 +18,7 @@
 // a spurious acceleration at an interface amplifies itself.
 #include <algorithm>
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 #include "isph/neighbours/nearly_sorted.hpp"
@@ -87,27 +88,18 @@ class PressureEquation {
     static constexpr int max_descents_for_insertion = 8;
     void finish_row() {
       const std::size_t n = row_entries;
-      std::size_t ascending = 1;
-      while (ascending < n && touched[ascending - 1] < touched[ascending]) ++ascending;
-      if (ascending >= n) {  // in order already
-        for (std::size_t k = 0; k < n; ++k) {
-          columns.push_back(touched[k]);
-          values.push_back(value[k]);
-          slot[touched[k]] = -1;
-        }
-        lengths.push_back(static_cast<int>(n));
-        row_entries = 0;
-        return;
+      if (!std::is_sorted(touched.begin(), touched.begin() + n)) {  // sorted in place, by pairs
+        entries.resize(n);
+        for (std::size_t k = 0; k < n; ++k) entries[k] = {touched[k], value[k]};
+        sort_nearly_sorted(entries.begin(), entries.end(), max_descents_for_insertion);
+        for (std::size_t k = 0; k < n; ++k) std::tie(touched[k], value[k]) = entries[k];
       }
-      entries.resize(n);
-      for (std::size_t k = 0; k < n; ++k) entries[k] = {touched[k], value[k]};
-      sort_nearly_sorted(entries.begin(), entries.end(), max_descents_for_insertion);
-      for (const auto &[column, v] : entries) {
-        columns.push_back(column);
-        values.push_back(v);
-        slot[column] = -1;
+      for (std::size_t k = 0; k < n; ++k) {
+        columns.push_back(touched[k]);
+        values.push_back(value[k]);
+        slot[touched[k]] = -1;
       }
-      lengths.push_back(static_cast<int>(entries.size()));
+      lengths.push_back(static_cast<int>(n));
       row_entries = 0;
     }
   };

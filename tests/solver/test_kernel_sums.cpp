@@ -2,8 +2,9 @@
 // traversal as the sums (operators/kernel_sums.hpp). The divergence must equal velocity_divergence
 // (which the post-projection diagnostic still uses) and the viscous sum the predictor's own loop of
 // before the fusion (kept here as the reference), to the bit; asking for either must leave the sums
-// unchanged, and leaving out the geometry (state k) must change nothing else. On the two-layer column (φ = 0.41 under 0.8, walls all round) with random velocities,
-// so that the φ weighting, the skeleton's exclusion and the walls' two velocities all matter.
+// unchanged, and leaving out the geometry (state k) must change nothing else. On the two-layer
+// column (φ = 0.41 under 0.8, walls all round) with random velocities, so that the φ weighting, the
+// skeleton's exclusion and the walls' two velocities all matter.
 #include <random>
 
 #include <gtest/gtest.h>
