@@ -14,7 +14,7 @@ target_link_libraries(isph_io PUBLIC isph_geometry PRIVATE HDF5::HDF5 MPI::MPI_C
 # The PPE's linear solvers behind one interface (Eigen Krylov + Jacobi; hypre BoomerAMG).
 find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
 find_library(HYPRE_LIBRARY NAMES HYPRE REQUIRED)
-add_library(isph_ppe ppe/eigen_solver.cpp ppe/hypre_solver.cpp ppe/amg_vcycle.cpp ppe/bicgstab.cpp
+add_library(isph_ppe ppe/eigen_solver.cpp ppe/hypre_solver.cpp ppe/amg_vcycle.cpp ppe/bicgstab.cpp ppe/gmres.cpp ppe/krylov.cpp
   ppe/pattern_reach.cpp)
 target_include_directories(isph_ppe PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(isph_ppe SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})

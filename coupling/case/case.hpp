@@ -113,7 +113,7 @@ class SchemeSettings {
 };
 
 struct PpeSettings {
-  std::string solver;          ///< bicgstab (the wall extrapolation makes the matrix non-symmetric)
+  std::string solver;          ///< gmres | bicgstab (the wall extrapolation makes the matrix non-symmetric)
   std::string preconditioner;  ///< amg | jacobi
   double tolerance;
   int max_iterations;

@@ -418,7 +418,7 @@ class CaseReader {
     if (i.ppe.solver == "cg")
       solver.fail("cg needs a symmetric matrix, and the PPE is not symmetric: the wall pressure extrapolation "
                   "substitutes fluid pressures into the rows next to walls, and pinned pressure levels replace rows "
-                  "but not columns (formulation §13.2, docs/architecture.md); use bicgstab or gmres");
+                  "but not columns (formulation §13.2, docs/architecture.md); use gmres or bicgstab");
     i.ppe.preconditioner = ppe.get("preconditioner").choice({"amg", "jacobi"});
     const Field tolerance = ppe.get("tolerance");
     i.ppe.tolerance = tolerance.positive();

@@ -83,7 +83,7 @@ const CaseSchema &shared_case_schema() {
     {"isph.steady_state.tolerance", "number", "m", "1.0e-3", "steady when every probe's running mean changes less than this from one window to the next ..."},
     {"isph.steady_state.discharge_tolerance", "number", "-", "0.01", "... and the mean outflow discharge over the last window is within this fraction of q"},
     {"isph.steady_state.stop", "boolean", "-", "true", "end the run when steady (false: report the steady window and run to end_time)"},
-    {"isph.ppe.solver", "choice", "-", "bicgstab", "Krylov solver of the pressure Poisson equation: bicgstab or gmres (restarted every 30; docs/performance.md compares them; cg is refused: the wall extrapolation and the pinned pressure levels make the matrix non-symmetric)"},
+    {"isph.ppe.solver", "choice", "-", "gmres", "Krylov solver of the pressure Poisson equation: gmres (restarted every 30) or bicgstab (docs/performance.md compares them: GMRES reaches the tolerance in fewer V-cycles; cg is refused: the wall extrapolation and the pinned pressure levels make the matrix non-symmetric)"},
     {"isph.ppe.preconditioner", "choice", "-", "amg", "preconditioner: amg (hypre BoomerAMG) or jacobi"},
     {"isph.ppe.tolerance", "number", "-", "1.0e-8", "relative residual tolerance"},
     {"isph.ppe.max_iterations", "integer", "-", "1000", "iteration limit (not converging is an error)"},

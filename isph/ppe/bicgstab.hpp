@@ -5,27 +5,16 @@
 // the method restarts from the true residual). The matrix–vector products and the vector
 // updates run by row blocks, with the inner products they need formed in the same pass and
 // added in block order (row_blocks.hpp): deterministic for a given thread count.
-#include <functional>
 #include <vector>
 
-#include "isph/ppe/csr_matrix.hpp"
+#include "isph/ppe/krylov.hpp"
 
 namespace isph {
 
-struct KrylovResult {
-  int iterations = 0;
-  double relative_residual = 0.0;  ///< ‖b − A x‖ / ‖b‖, of the x returned
-  bool converged = false;
-};
-
-class Bicgstab {
+class Bicgstab final : public KrylovMethod {
  public:
-  /// z = M⁻¹ v (z is overwritten).
-  using Preconditioner = std::function<void(const double *v, double *z)>;
-
-  /// Solves A x = b to ‖b − A x‖ ≤ tolerance ‖b‖; x holds the initial guess on entry.
   KrylovResult solve(const CsrMatrix &A, const double *b, double *x, const Preconditioner &M, double tolerance,
-                     int max_iterations);
+                     int max_iterations) override;
 
  private:
   std::vector<double> r_, r0_, p_, v_, q_, s_;

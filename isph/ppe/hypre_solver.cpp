@@ -11,7 +11,8 @@
 // (right-hand side 0, so their solution is 0), and the solution is read back in the caller's order.
 // A row the hierarchy has never seen forces a rebuild.
 //
-// With BiCGSTAB the iterations run by default on the OpenMP threads (bicgstab.hpp, amg_vcycle.hpp):
+// With BiCGSTAB or GMRES the iterations run by default on the OpenMP threads (krylov.hpp,
+// amg_vcycle.hpp):
 // hypre builds the hierarchy and the cycle reads its levels in place; the matrix of each solve is
 // used where it lies (copied only when its rows must be put in the hierarchy's order).
 #include <algorithm>
@@ -31,8 +32,8 @@
 #include <mpi.h>
 
 #include "isph/ppe/amg_vcycle.hpp"
-#include "isph/ppe/bicgstab.hpp"
 #include "isph/ppe/boomeramg.hpp"
+#include "isph/ppe/krylov.hpp"
 #include "isph/ppe/linear_solver.hpp"
 #include "isph/ppe/row_blocks.hpp"
 
@@ -295,7 +296,7 @@ class HypreVector {
 class HypreAmgSolver final : public LinearSolver {
  public:
   explicit HypreAmgSolver(const LinearSolverSettings &s)
-      : settings_(s), threaded_(s.cycle == "threaded" && s.method == "bicgstab") {
+      : settings_(s), krylov_(s.cycle == "threaded" ? make_krylov_method(s.method) : nullptr), threaded_(krylov_ != nullptr) {
     if (s.cycle != "threaded" && s.cycle != "hypre") throw std::invalid_argument("unknown AMG cycle '" + s.cycle + "'");
     ensure_mpi();
     check(HYPRE_Init(), "Init");
@@ -412,7 +413,7 @@ class HypreAmgSolver final : public LinearSolver {
     return report;
   }
 
-  /// BiCGSTAB and the V-cycle on the threads; hypre only builds the hierarchy.
+  /// The Krylov method and the V-cycle on the threads; hypre only builds the hierarchy.
   LinearSolveReport solve_on_threads(const CsrMatrix &A, const std::vector<double> &b, std::vector<double> &x,
                                      const std::vector<std::uint64_t> *row_ids) {
     LinearSolveReport report;
@@ -439,7 +440,7 @@ class HypreAmgSolver final : public LinearSolver {
     const double *rhs = map.identity ? b.data() : ordered_b_.data();
     double *solution = map.identity ? x.data() : ordered_x_.data();
     cycle_.use_fine(fine);
-    const KrylovResult k = bicgstab_.solve(
+    const KrylovResult k = krylov_->solve(
         fine, rhs, solution, [&](const double *v, double *z) { cycle_.apply(v, z); }, settings_.tolerance,
         settings_.max_iterations);
     if (!map.identity)
@@ -516,9 +517,9 @@ class HypreAmgSolver final : public LinearSolver {
   }
 
   LinearSolverSettings settings_;
+  std::unique_ptr<KrylovMethod> krylov_;  ///< on the threads; null: hypre's own iterations
   bool threaded_ = false;
   AmgVCycle cycle_;
-  Bicgstab bicgstab_;
   CsrMatrix ordered_;  ///< the matrix of a solve in the hierarchy's row order (kept: its storage is reused)
   std::vector<double> ordered_b_, ordered_x_;
   HYPRE_Solver amg_ = nullptr;

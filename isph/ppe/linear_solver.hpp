@@ -8,9 +8,9 @@
 //             rises above `amg_rebuild_factor` times the count right after the last rebuild: the
 //             set-up is most of the cost of a fresh AMG solve. Given the rows' global ids, it
 //             follows rows that were renumbered or removed (particles through the outlet): the
-//             solve runs in the hierarchy's row order (docs/performance.md). With BiCGSTAB (the
-//             default `cycle`) hypre only builds the hierarchy; the iterations and the V-cycle run
-//             on the OpenMP threads (bicgstab.hpp, amg_vcycle.hpp).
+//             solve runs in the hierarchy's row order (docs/performance.md). With BiCGSTAB or
+//             GMRES (the default `cycle`) hypre only builds the hierarchy; the iterations and the
+//             V-cycle run on the OpenMP threads (krylov.hpp, amg_vcycle.hpp).
 // A solve that does not reach the tolerance is reported, never silently accepted.
 #include <cstdint>
 #include <memory>
@@ -41,9 +41,9 @@ struct LinearSolverSettings {
   /// BoomerAMG's smoothers expect), `ij` goes through its IJ interface (the reference the direct
   /// fill is tested bit-identical against, and the benchmark's "before").
   std::string transfer = "direct";
-  /// amg with bicgstab: `threaded` runs the Krylov method and the V-cycle on the OpenMP threads on
-  /// the hierarchy BoomerAMG built (amg_vcycle.hpp, bicgstab.hpp); `hypre` runs hypre's own, on one
-  /// core (Debian's hypre has no OpenMP).
+  /// amg with bicgstab or gmres: `threaded` runs the Krylov method and the V-cycle on the OpenMP
+  /// threads on the hierarchy BoomerAMG built (amg_vcycle.hpp, krylov.hpp); `hypre` runs hypre's
+  /// own, on one core (Debian's hypre has no OpenMP).
   std::string cycle = "threaded";
 };
 

@@ -1,7 +1,7 @@
-// The threaded V-cycle and BiCGSTAB (amg_vcycle.hpp, bicgstab.hpp) against hypre's own: on one
-// thread the cycle is hypre's to round-off; on two, each thread's block of rows reads the other's
-// values from before the sweep (hybrid Gauss–Seidel), which costs no iterations, and repeated
-// solves are bit-identical.
+// The threaded V-cycle, BiCGSTAB and GMRES (amg_vcycle.hpp, bicgstab.hpp, gmres.hpp) against
+// hypre's own: on one thread the cycle is hypre's to round-off and each method takes hypre's
+// iterations; on two, each thread's block of rows reads the other's values from before the sweep
+// (hybrid Gauss–Seidel), which costs no iterations, and repeated solves are bit-identical.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -12,6 +12,7 @@
 
 #include "isph/ppe/amg_vcycle.hpp"
 #include "isph/ppe/boomeramg.hpp"
+#include "isph/ppe/gmres.hpp"
 #include "isph/ppe/linear_solver.hpp"
 #include "isph/ppe/row_blocks.hpp"
 #include "tests/solver/relative_residual.hpp"
@@ -93,27 +94,56 @@ TEST_F(OneThread, TheCycleIsBoomerAmgsToRoundOff) {
   EXPECT_TRUE(relaxed);
 }
 
-LinearSolverSettings bicgstab_amg(const std::string &cycle) {
-  LinearSolverSettings s{"bicgstab", "amg", 1e-10, 200, 1.5};
+LinearSolverSettings amg(const std::string &method, const std::string &cycle) {
+  LinearSolverSettings s{method, "amg", 1e-10, 200, 1.5};
   s.cycle = cycle;
   return s;
 }
 
-// Through the solver: the same iterations as hypre's BiCGSTAB and cycle, and the same solution to
-// far below what the tolerance allows (1e-9 of the largest entry where 1e-10 relative residual
-// leaves room for ~1e-8).
-TEST_F(OneThread, SolvesAsHypresBicgstabDoes) {
+LinearSolverSettings bicgstab_amg(const std::string &cycle) { return amg("bicgstab", cycle); }
+
+const std::vector<std::string> threaded_methods{"bicgstab", "gmres"};
+
+// Through the solver: the same iterations as hypre's BiCGSTAB or GMRES (restarted every 30) with
+// its cycle, and the same solution to far below what the tolerance allows (1e-9 of the largest
+// entry where 1e-10 relative residual leaves room for ~1e-8).
+TEST_F(OneThread, SolvesAsHypresKrylovMethodsDo) {
   const CsrMatrix A = nine_point(80, 0.2);
   const std::vector<double> b = smooth_field(A.rows);
-  std::vector<double> x_ours(A.rows, 0.0), x_hypre(A.rows, 0.0);
-  const LinearSolveReport ours = make_linear_solver(bicgstab_amg("threaded"))->solve(A, b, x_ours);
-  const LinearSolveReport theirs = make_linear_solver(bicgstab_amg("hypre"))->solve(A, b, x_hypre);
-  ASSERT_TRUE(ours.converged);
-  ASSERT_TRUE(theirs.converged);
-  EXPECT_EQ(ours.iterations, theirs.iterations);
-  double difference = 0.0;
-  for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(x_ours[i] - x_hypre[i]));
-  EXPECT_LE(difference, 1e-9 * max_abs(x_hypre));
+  for (const std::string &method : threaded_methods) {
+    std::vector<double> x_ours(A.rows, 0.0), x_hypre(A.rows, 0.0);
+    const LinearSolveReport ours = make_linear_solver(amg(method, "threaded"))->solve(A, b, x_ours);
+    const LinearSolveReport theirs = make_linear_solver(amg(method, "hypre"))->solve(A, b, x_hypre);
+    ASSERT_TRUE(ours.converged) << method;
+    ASSERT_TRUE(theirs.converged) << method;
+    EXPECT_EQ(ours.iterations, theirs.iterations) << method;
+    double difference = 0.0;
+    for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(x_ours[i] - x_hypre[i]));
+    EXPECT_LE(difference, 1e-9 * max_abs(x_hypre)) << method;
+  }
+}
+
+// GMRES through its restarts: without a preconditioner the nine-point system takes well over 30
+// iterations, so the basis is rebuilt from the true residual several times; the solve converges
+// and reports the residual of the x it returns. From the exact solution it takes no iteration.
+TEST_F(OneThread, GmresConvergesThroughRestarts) {
+  const CsrMatrix A = nine_point(40, 0.2);
+  const std::vector<double> b = smooth_field(A.rows);
+  const KrylovMethod::Preconditioner identity = [&](const double *v, double *z) {
+    std::copy(v, v + A.rows, z);
+  };
+  Gmres gmres;
+  std::vector<double> x(A.rows, 0.0);
+  const KrylovResult r = gmres.solve(A, b.data(), x.data(), identity, 1e-10, 2000);
+  ASSERT_TRUE(r.converged);
+  EXPECT_GT(r.iterations, 2 * Gmres::restart);
+  const double true_residual = testing_support::relative_residual(A, b, x);
+  EXPECT_LE(true_residual, 1e-10);
+  EXPECT_NEAR(r.relative_residual, true_residual, 1e-3 * true_residual);
+  std::vector<double> y = x;
+  const KrylovResult again = gmres.solve(A, b.data(), y.data(), identity, 1e-10, 2000);
+  EXPECT_TRUE(again.converged);
+  EXPECT_EQ(again.iterations, 0);
 }
 
 // On two threads (rows above row_blocks::parallel_rows): converged, at most one iteration more
@@ -123,29 +153,32 @@ TEST(ThreadedAmg, TwoThreadsConvergeDeterministically) {
   const int threads = omp_get_max_threads();
   const CsrMatrix A = nine_point(120, 0.2);
   const std::vector<double> b = smooth_field(A.rows);
-  omp_set_num_threads(1);
-  std::vector<double> x1(A.rows, 0.0);
-  const LinearSolveReport one = make_linear_solver(bicgstab_amg("threaded"))->solve(A, b, x1);
-  omp_set_num_threads(2);
-  int team = 0;
+  for (const std::string &method : threaded_methods) {
+    omp_set_num_threads(1);
+    std::vector<double> x1(A.rows, 0.0);
+    const LinearSolveReport one = make_linear_solver(amg(method, "threaded"))->solve(A, b, x1);
+    omp_set_num_threads(2);
+    int team = 0;
 #pragma omp parallel
 #pragma omp single
-  team = omp_get_num_threads();
-  std::vector<double> x2(A.rows, 0.0), x3(A.rows, 0.0);
-  auto solver = make_linear_solver(bicgstab_amg("threaded"));
-  const LinearSolveReport two = solver->solve(A, b, x2);
-  solver->invalidate();
-  const LinearSolveReport again = solver->solve(A, b, x3);
-  omp_set_num_threads(threads);
-  ASSERT_EQ(team, 2) << "the runtime did not grant two threads";
-  ASSERT_TRUE(one.converged);
-  ASSERT_TRUE(two.converged);
-  EXPECT_LE(two.iterations, one.iterations + 1);
-  EXPECT_EQ(two.iterations, again.iterations);
-  EXPECT_EQ(x2, x3);
-  double difference = 0.0;
-  for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(x2[i] - x1[i]));
-  EXPECT_LE(difference, 1e-8 * max_abs(x1));
+    team = omp_get_num_threads();
+    std::vector<double> x2(A.rows, 0.0), x3(A.rows, 0.0);
+    auto solver = make_linear_solver(amg(method, "threaded"));
+    const LinearSolveReport two = solver->solve(A, b, x2);
+    solver->invalidate();
+    const LinearSolveReport again = solver->solve(A, b, x3);
+    omp_set_num_threads(threads);
+    ASSERT_EQ(team, 2) << "the runtime did not grant two threads";
+    ASSERT_TRUE(one.converged) << method;
+    ASSERT_TRUE(two.converged) << method;
+    // BiCGSTAB counts whole iterations (two cycles), GMRES cycles: one BiCGSTAB iteration either way.
+    EXPECT_LE(two.iterations, one.iterations + (method == "gmres" ? 2 : 1)) << method;
+    EXPECT_EQ(two.iterations, again.iterations) << method;
+    EXPECT_EQ(x2, x3) << method;
+    double difference = 0.0;
+    for (int i = 0; i < A.rows; ++i) difference = std::max(difference, std::abs(x2[i] - x1[i]));
+    EXPECT_LE(difference, 1e-8 * max_abs(x1)) << method;
+  }
 }
 
 /// The cycle written out plainly, for `blocks` blocks on levels of at least `parallel_rows` rows:
@@ -238,15 +271,17 @@ TEST(ThreadedAmg, TwoThreadsCycleIsExactlyBlockHybridGaussSeidel) {
 TEST(ThreadedAmg, ReportsTheTrueResidualWhenOutOfIterations) {
   const CsrMatrix A = nine_point(80, 0.2);
   const std::vector<double> b = smooth_field(A.rows);
-  LinearSolverSettings s = bicgstab_amg("threaded");
-  s.max_iterations = 1;
-  std::vector<double> x(A.rows, 0.0);
-  const LinearSolveReport r = make_linear_solver(s)->solve(A, b, x);
-  EXPECT_FALSE(r.converged);
-  EXPECT_EQ(r.iterations, 1);
-  const double true_residual = testing_support::relative_residual(A, b, x);
-  EXPECT_NEAR(r.relative_residual, true_residual, 1e-12 * true_residual);
-  EXPECT_GT(r.relative_residual, 1e-10);
+  for (const std::string &method : threaded_methods) {
+    LinearSolverSettings s = amg(method, "threaded");
+    s.max_iterations = 1;
+    std::vector<double> x(A.rows, 0.0);
+    const LinearSolveReport r = make_linear_solver(s)->solve(A, b, x);
+    EXPECT_FALSE(r.converged) << method;
+    EXPECT_EQ(r.iterations, 1) << method;
+    const double true_residual = testing_support::relative_residual(A, b, x);
+    EXPECT_NEAR(r.relative_residual, true_residual, 1e-12 * true_residual) << method;
+    EXPECT_GT(r.relative_residual, 1e-10) << method;
+  }
 }
 
 // A hierarchy of one level (an LU of the set-up matrix; BoomerAMG coarsens anything larger than

@@ -1,0 +1,30 @@
+#pragma once
+// Restarted GMRES (Saad & Schultz 1986), right-preconditioned, on the OpenMP threads. It needs one
+// V-cycle per iteration where BiCGSTAB takes two, and minimises the true residual over the space
+// it has built, so it reaches the tolerance in fewer V-cycles (docs/performance.md, "Stop 31").
+// The preconditioned directions z_j = M⁻¹ v_j are kept, so the update x += Z y needs no extra
+// V-cycle. The Arnoldi vector is orthogonalised by classical Gram–Schmidt, its inner products
+// formed in the pass of the matrix product itself, and a second time when the first lost more than
+// half the vector's length ("twice is enough": Giraud, Langou & Rozložník 2005); on a well
+// preconditioned system the few iterations keep that second pass rare. The residual is the
+// Givens-rotated estimate, confirmed against the true one before a solve is accepted (else the
+// method restarts from the true residual).
+#include <vector>
+
+#include "isph/ppe/krylov.hpp"
+
+namespace isph {
+
+class Gmres final : public KrylovMethod {
+ public:
+  static constexpr int restart = 30;
+
+  KrylovResult solve(const CsrMatrix &A, const double *b, double *x, const Preconditioner &M, double tolerance,
+                     int max_iterations) override;
+
+ private:
+  std::vector<std::vector<double>> v_;  ///< the orthonormal basis (restart + 1)
+  std::vector<std::vector<double>> z_;  ///< M⁻¹ v_j (restart)
+};
+
+}  // namespace isph
