@@ -27,26 +27,30 @@ void transpose(const SparseRows &P, int columns, CsrMatrix &R) {
     }
 }
 
-/// One Gauss–Seidel sweep over rows [begin, end) of A u = f, forward or backward. A column
+/// Row i's Gauss–Seidel update of A u = f in a sweep over the block [begin, end). A column
 /// outside the block is read from `before` (the values before the sweep), or taken as 0 when
 /// `before` is null (a sweep from u = 0).
+template <bool whole>
+void sweep_row(const SparseRows &A, const double *f, double *u, const double *before, int i, int begin, int end) {
+  double s = f[i], diagonal = 0.0;
+  for (int e = A.offsets[i]; e < A.offsets[i + 1]; ++e) {
+    const int j = A.columns[e];
+    if (j == i) {
+      diagonal = A.values[e];
+    } else if (whole || (j >= begin && j < end)) {
+      s -= A.values[e] * u[j];
+    } else if (before) {
+      s -= A.values[e] * before[j];
+    }
+  }
+  if (diagonal != 0.0) u[i] = s / diagonal;
+}
+
+/// One Gauss–Seidel sweep over rows [begin, end), forward or backward.
 template <bool forward, bool whole>
 void sweep_rows(const SparseRows &A, const double *f, double *u, const double *before, int begin, int end) {
-  for (int n = 0; n < end - begin; ++n) {
-    const int i = forward ? begin + n : end - 1 - n;
-    double s = f[i], diagonal = 0.0;
-    for (int e = A.offsets[i]; e < A.offsets[i + 1]; ++e) {
-      const int j = A.columns[e];
-      if (j == i) {
-        diagonal = A.values[e];
-      } else if (whole || (j >= begin && j < end)) {
-        s -= A.values[e] * u[j];
-      } else if (before) {
-        s -= A.values[e] * before[j];
-      }
-    }
-    if (diagonal != 0.0) u[i] = s / diagonal;
-  }
+  for (int n = 0; n < end - begin; ++n)
+    sweep_row<whole>(A, f, u, before, forward ? begin + n : end - 1 - n, begin, end);
 }
 
 template <bool forward>
@@ -70,21 +74,27 @@ void split_lower(const SparseRows &A, int begin, int end, AmgVCycle::LowerPart &
   lower.end = end;
   lower.offsets.resize(end - begin + 1);
   lower.diagonal.resize(end - begin);
+  lower.diagonal_entry.resize(end - begin);
   lower.columns.clear();
   lower.values.clear();
   lower.offsets[0] = 0;
   for (int i = begin; i < end; ++i) {
     double diagonal = 0.0;
+    int diagonal_entry = -1;
+    bool inside = true;
     for (int e = A.offsets[i]; e < A.offsets[i + 1]; ++e) {
       const int j = A.columns[e];
+      inside = inside && j >= begin && j < end;
       if (j == i) {
         diagonal = A.values[e];
+        diagonal_entry = e;
       } else if (j >= begin && j < i) {
         lower.columns.push_back(j);
         lower.values.push_back(A.values[e]);
       }
     }
     lower.diagonal[i - begin] = diagonal;
+    lower.diagonal_entry[i - begin] = inside ? diagonal_entry : -1;
     lower.offsets[i - begin + 1] = static_cast<int>(lower.columns.size());
   }
 }
@@ -111,6 +121,25 @@ void sweep_from_zero(const AmgVCycle::LowerPart &lower, const double *f, double 
     double s = f[i];
     for (int e = offsets[n]; e < offsets[n + 1]; ++e) s -= values[e] * u[columns[e]];
     if (lower.diagonal[n] != 0.0) u[i] = s / lower.diagonal[n];
+  }
+}
+
+/// The backward Gauss–Seidel sweep over one block (after interpolation), reading the other
+/// blocks' values from `before`: the same sums, in the same order, as sweep<false>, a row whose
+/// columns all lie in the block read in two runs around its diagonal.
+void sweep_back(const SparseRows &A, const AmgVCycle::LowerPart &lower, const double *f, double *u,
+                const double *before) {
+  const int begin = lower.begin, end = lower.end;
+  for (int i = end - 1; i >= begin; --i) {
+    const int d = lower.diagonal_entry[i - begin];
+    if (d < 0) {
+      sweep_row<false>(A, f, u, before, i, begin, end);
+      continue;
+    }
+    double s = f[i];
+    for (int e = A.offsets[i]; e < d; ++e) s -= A.values[e] * u[A.columns[e]];
+    for (int e = d + 1; e < A.offsets[i + 1]; ++e) s -= A.values[e] * u[A.columns[e]];
+    if (A.values[d] != 0.0) u[i] = s / A.values[d];
   }
 }
 
@@ -190,7 +219,11 @@ void AmgVCycle::up(const SparseRows &A, Level &level, const double *f, double *u
     for (int i = begin; i < end; ++i) u[i] += row_dot(P, coarse_u.data(), i);
     if (T > 1) std::copy(u + begin, u + end, level.before.data() + begin);
 #pragma omp barrier
-    sweep<false>(A, f, u, T > 1 ? level.before.data() : nullptr, begin, end);
+    // The split rows where they were made for this team (not on the coarsest level).
+    if (T == static_cast<int>(level.lower.size()))
+      sweep_back(A, level.lower[t], f, u, T > 1 ? level.before.data() : nullptr);
+    else
+      sweep<false>(A, f, u, T > 1 ? level.before.data() : nullptr, begin, end);
   });
 }
 

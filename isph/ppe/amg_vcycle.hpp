@@ -56,11 +56,15 @@ class AmgVCycle {
 
   /// The part of a level's rows that a forward sweep from u = 0 reads, one per thread's block of
   /// rows: the columns of its own block before the diagonal, in the row's order (the block's later
-  /// columns are still 0 and the other blocks' are taken as 0), and the diagonal.
+  /// columns are still 0 and the other blocks' are taken as 0), and the diagonal. For the
+  /// backward sweep, where each row's columns all lie in the block (most rows: they are ordered
+  /// in space), the diagonal's entry in the row: the sweep then reads the row in two runs without
+  /// testing a column.
   struct LowerPart {
     int begin = 0, end = 0;
     std::vector<int> offsets, columns;  ///< offsets: end − begin + 1, from 0
     std::vector<double> values, diagonal;
+    std::vector<int> diagonal_entry;  ///< −1: a column outside the block, or no diagonal
   };
 
  private:
