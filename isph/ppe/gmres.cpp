@@ -15,7 +15,7 @@ using row_blocks::for_each_block;
 using row_blocks::sum_blocks;
 
 constexpr int m_max = Gmres::restart;
-using Sums = std::array<double, m_max + 2>;  // ⟨v_0..v_j, w⟩ and ‖w‖²
+using Sums = std::array<double, m_max + 1>;  // a column: ⟨u_0..u_j, w⟩, or the Hessenberg entries 0..j+1
 
 // Rows are taken in chunks short enough to stay in cache while every basis vector streams past.
 constexpr int chunk = 512;
@@ -59,8 +59,7 @@ KrylovResult Gmres::solve(const CsrMatrix &matrix, const double *b, double *x, c
     return result;
   }
   const double limit = tolerance * tolerance * bb;
-  // The basis is kept unnormalised, u_j = η_j v_j (saving a pass over each new vector): the
-  // Arnoldi coefficients are the inner products with u_l rescaled by the η's.
+  // The basis is kept unnormalised, u_j = η_j v_j.
   std::array<double, m_max + 1> eta{};
   if (v_.size() < static_cast<std::size_t>(m_max + 1)) v_.resize(m_max + 1);
   if (z_.size() < static_cast<std::size_t>(m_max)) z_.resize(m_max);
@@ -83,25 +82,16 @@ KrylovResult Gmres::solve(const CsrMatrix &matrix, const double *b, double *x, c
       return std::array<double, 1>{ww};
     })[0];
   };
-  // ⟨u_l, w⟩ for l ≤ j and ‖w‖² (at j + 1); with z, w = A z is formed in the same pass.
-  auto project = [&](double *w, int j, const double *z) {
-    return sum_blocks<m_max + 2>(n, [&](int begin, int end) {
+  // w = A z, with ⟨u_l, w⟩ for l ≤ j formed in the same pass.
+  auto multiply_and_project = [&](const double *z, double *w, int j) {
+    return sum_blocks<m_max + 1>(n, [&](int begin, int end) {
       Sums s{};
       by_chunks(begin, end, [&](int c, int e) {
-        if (z)
-          for (int i = c; i < e; ++i) w[i] = row_dot(A, z, i);
+        for (int i = c; i < e; ++i) w[i] = row_dot(A, z, i);
         for (int l = 0; l <= j; ++l) s[l] += dot(v_[l].data(), w, c, e);
-        s[j + 1] += dot(w, w, c, e);
       });
       return s;
     });
-  };
-  // Removes from w its parts along u_0..u_j; returns the coefficients of the normalised v_l.
-  auto orthogonalise = [&](double *w, int j, const Sums &d, double &ww) {
-    Sums a{};
-    for (int l = 0; l <= j; ++l) a[l] = d[l] / (eta[l] * eta[l]);
-    ww = subtract(w, j, a);
-    return a;
   };
 
   // The Hessenberg matrix, reduced to upper triangular R by the rotations as it is built
@@ -122,10 +112,12 @@ KrylovResult Gmres::solve(const CsrMatrix &matrix, const double *b, double *x, c
       const int j = m;
       double *z = basis(z_, j), *w = basis(v_, j + 1);
       M(v_[j].data(), z);  // z = η_j M⁻¹ v_j
-      double ww = 0.0;
-      // w = A z = η_j A M⁻¹ v_j: its coefficients along v_l are a_l η_l / η_j, its remainder's
-      // length is √ww / η_j.
-      const Sums a = orthogonalise(w, j, project(w, j, z), ww);
+      // w = A z = η_j A M⁻¹ v_j. Its part along v_l, a_l u_l with a_l = ⟨u_l, w⟩ / η_l², is
+      // removed: the Arnoldi coefficient is a_l η_l / η_j, the remainder's length √ww / η_j.
+      const Sums d = multiply_and_project(z, w, j);
+      Sums a{};
+      for (int l = 0; l <= j; ++l) a[l] = d[l] / (eta[l] * eta[l]);
+      const double ww = subtract(w, j, a);
       Sums h{};
       for (int l = 0; l <= j; ++l) h[l] = a[l] * eta[l] / eta[j];
       h[j + 1] = std::sqrt(ww) / eta[j];

@@ -3,12 +3,12 @@
 // V-cycle per iteration where BiCGSTAB takes two, and minimises the true residual over the space
 // it has built, so it reaches the tolerance in fewer V-cycles (docs/performance.md, "Stop 31").
 // The preconditioned directions z_j = M⁻¹ v_j are kept, so the update x += Z y needs no extra
-// V-cycle. The Arnoldi vector is orthogonalised by classical Gram–Schmidt, its inner products
-// formed in the pass of the matrix product itself, and a second time when the first lost more than
-// half the vector's length ("twice is enough": Giraud, Langou & Rozložník 2005); on a well
-// preconditioned system the few iterations keep that second pass rare. The residual is the
+// V-cycle. The Arnoldi vector is orthogonalised once by classical Gram–Schmidt, its inner products
+// formed in the pass of the matrix product itself; the basis is kept unnormalised (its lengths
+// carried as scalars), which saves a pass over each new vector. The residual is the
 // Givens-rotated estimate, confirmed against the true one before a solve is accepted (else the
-// method restarts from the true residual).
+// method restarts from the true residual), which also bounds what a loss of orthogonality could
+// cost: iterations, never a wrong answer.
 #include <vector>
 
 #include "isph/ppe/krylov.hpp"
