@@ -86,7 +86,7 @@ const CaseSchema &shared_case_schema() {
     {"isph.ppe.solver", "choice", "-", "gmres", "Krylov solver of the pressure Poisson equation: gmres (restarted every 30) or bicgstab (docs/performance.md compares them: GMRES reaches the tolerance in fewer V-cycles; cg is refused: the wall extrapolation and the pinned pressure levels make the matrix non-symmetric)"},
     {"isph.ppe.preconditioner", "choice", "-", "amg", "preconditioner: amg (hypre BoomerAMG) or jacobi"},
     {"isph.ppe.tolerance", "number", "-", "1.0e-8", "relative residual tolerance"},
-    {"isph.ppe.max_iterations", "integer", "-", "1000", "iteration limit (not converging is an error)"},
+    {"isph.ppe.max_iterations", "integer", "-", "1000", "iteration limit (not converging is an error; GMRES counts V-cycles, BiCGSTAB iterations of two)"},
     {"isph.ppe.consistency_correction", "boolean", "-", "true", "first-moment correction of the PPE Laplacian with the steady gradient ∇p = ρ (g + a_drag), exact for hydrostatic pressure and uniform seepage under one-sided stencils"},
     {"isph.ppe.amg_rebuild_factor", "number", "-", "1.5", "rebuild the AMG hierarchy when iterations exceed this times the count after the last rebuild"},
 

@@ -2,7 +2,7 @@
 // Restarted GMRES (Saad & Schultz 1986), right-preconditioned, on the OpenMP threads. It needs one
 // V-cycle per iteration where BiCGSTAB takes two, and minimises the true residual over the space
 // it has built, so it reaches the tolerance in fewer V-cycles (docs/performance.md, "Stop 31").
-// The preconditioned directions z_j = M⁻¹ v_j are kept, so the update x += Z y needs no extra
+// The preconditioned directions z_j = M⁻¹ u_j are kept, so the update x += Z y needs no extra
 // V-cycle. The Arnoldi vector is orthogonalised once by classical Gram–Schmidt, its inner products
 // formed in the pass of the matrix product itself; the basis is kept unnormalised (its lengths
 // carried as scalars), which saves a pass over each new vector. The residual is the
@@ -23,8 +23,8 @@ class Gmres final : public KrylovMethod {
                      int max_iterations) override;
 
  private:
-  std::vector<std::vector<double>> v_;  ///< the orthonormal basis (restart + 1)
-  std::vector<std::vector<double>> z_;  ///< M⁻¹ v_j (restart)
+  std::vector<std::vector<double>> v_;  ///< the basis u_j = η_j v_j, unnormalised (restart + 1)
+  std::vector<std::vector<double>> z_;  ///< M⁻¹ u_j (restart)
 };
 
 }  // namespace isph
