@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "isph/ppe/krylov_vectors.hpp"
 #include "isph/ppe/row_blocks.hpp"
 #include "isph/ppe/sparse_rows.hpp"
 
@@ -13,18 +14,7 @@ namespace {
 
 using row_blocks::for_each_block;
 using row_blocks::sum_blocks;
-
-/// r = b − A x; returns ‖r‖².
-double residual(const SparseRows &A, const double *b, const double *x, double *r) {
-  return sum_blocks<1>(A.rows, [&](int begin, int end) {
-    double rr = 0.0;
-    for (int i = begin; i < end; ++i) {
-      r[i] = b[i] - row_dot(A, x, i);
-      rr += r[i] * r[i];
-    }
-    return std::array<double, 1>{rr};
-  })[0];
-}
+using krylov_vectors::residual;
 
 /// y = A x; returns (⟨a, y⟩, ⟨b, y⟩).
 std::array<double, 2> multiply_and_dot(const SparseRows &A, const double *x, double *y, const double *a,
@@ -62,13 +52,9 @@ KrylovResult Bicgstab::solve(const CsrMatrix &matrix, const double *b, double *x
   const SparseRows A = SparseRows::of(matrix);
   const int n = A.rows;
   KrylovResult result;
-  const double bb = sum_blocks<1>(n, [&](int begin, int end) {
-    double s = 0.0;
-    for (int i = begin; i < end; ++i) s += b[i] * b[i];
-    return std::array<double, 1>{s};
-  })[0];
+  const double bb = krylov_vectors::squared_norm(n, b);
   if (bb == 0.0) {
-    for_each_block(n, [&](int begin, int end) { std::fill(x + begin, x + end, 0.0); });
+    krylov_vectors::zero(n, x);
     result.converged = true;
     return result;
   }

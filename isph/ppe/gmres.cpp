@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "isph/ppe/krylov_vectors.hpp"
 #include "isph/ppe/row_blocks.hpp"
 #include "isph/ppe/sparse_rows.hpp"
 
@@ -13,6 +14,7 @@ namespace {
 
 using row_blocks::for_each_block;
 using row_blocks::sum_blocks;
+using krylov_vectors::residual;
 
 constexpr int m_max = Gmres::restart;
 using Sums = std::array<double, m_max + 1>;  // a column: ⟨u_0..u_j, w⟩, or the Hessenberg entries 0..j+1
@@ -31,18 +33,6 @@ double dot(const double *a, const double *b, int begin, int end) {
   return s;
 }
 
-/// r = b − A x; returns ‖r‖².
-double residual(const SparseRows &A, const double *b, const double *x, double *r) {
-  return sum_blocks<1>(A.rows, [&](int begin, int end) {
-    double rr = 0.0;
-    for (int i = begin; i < end; ++i) {
-      r[i] = b[i] - row_dot(A, x, i);
-      rr += r[i] * r[i];
-    }
-    return std::array<double, 1>{rr};
-  })[0];
-}
-
 }  // namespace
 
 KrylovResult Gmres::solve(const CsrMatrix &matrix, const double *b, double *x, const Preconditioner &M,
@@ -50,11 +40,9 @@ KrylovResult Gmres::solve(const CsrMatrix &matrix, const double *b, double *x, c
   const SparseRows A = SparseRows::of(matrix);
   const int n = A.rows;
   KrylovResult result;
-  const double bb = sum_blocks<1>(n, [&](int begin, int end) {
-    return std::array<double, 1>{dot(b, b, begin, end)};
-  })[0];
+  const double bb = krylov_vectors::squared_norm(n, b);
   if (bb == 0.0) {
-    for_each_block(n, [&](int begin, int end) { std::fill(x + begin, x + end, 0.0); });
+    krylov_vectors::zero(n, x);
     result.converged = true;
     return result;
   }

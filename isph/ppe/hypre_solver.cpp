@@ -33,6 +33,7 @@
 
 #include "isph/ppe/amg_vcycle.hpp"
 #include "isph/ppe/boomeramg.hpp"
+#include "isph/ppe/gmres.hpp"
 #include "isph/ppe/krylov.hpp"
 #include "isph/ppe/linear_solver.hpp"
 #include "isph/ppe/row_blocks.hpp"
@@ -359,9 +360,9 @@ class HypreAmgSolver final : public LinearSolver {
       HYPRE_ParCSRPCGDestroy(krylov);
     } else if (settings_.method == "gmres") {
       // Right-preconditioned (hypre applies A M⁻¹), so the residual it tests is the true one, as
-      // BiCGSTAB's; one V-cycle per iteration where BiCGSTAB takes two. Restarted every 30.
+      // BiCGSTAB's; one V-cycle per iteration where BiCGSTAB takes two. Restarted as the threaded one.
       check(HYPRE_ParCSRGMRESCreate(MPI_COMM_SELF, &krylov), "GMRESCreate");
-      HYPRE_GMRESSetKDim(krylov, 30);
+      HYPRE_GMRESSetKDim(krylov, Gmres::restart);
       HYPRE_GMRESSetTol(krylov, settings_.tolerance);
       HYPRE_GMRESSetMaxIter(krylov, settings_.max_iterations);
       HYPRE_GMRESSetPrecond(krylov, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve),
