@@ -43,6 +43,32 @@ isph::ParticleSet<2> initial_particles(const isph::Case &c) {
   return isph::make_initial_particles(c, isph::make_particle_layout(c));
 }
 
+/// The density error of the step just taken, as IISPH measures its own (its tolerance, a relative
+/// compression |⟨ρ⟩ − ρ_0|/ρ_0): the deviations ε_i = Γ_i/Γ_lat − 1 of state k over the interior fluid
+/// (the surface's Shepard deficit is no compression), their mean's magnitude and their magnitudes'
+/// mean. None after an exchange (the state then belongs to the particles before it).
+struct DensityError {
+  double mean = 0.0, mean_magnitude = 0.0;
+  bool measured = false;
+};
+
+DensityError density_error(const isph::IsphSolver<2> &solver) {
+  const auto &p = solver.particles();
+  const std::vector<double> &epsilon = solver.last_density_deviation();
+  DensityError e;
+  if (epsilon.size() != p.size()) return e;
+  double sum = 0.0, magnitudes = 0.0;
+  long interior = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == isph::ParticleKind::fluid && p.free_surface[i] == 0) {
+      sum += epsilon[i];
+      magnitudes += std::abs(epsilon[i]);
+      ++interior;
+    }
+  if (interior == 0) return e;
+  return {std::abs(sum) / static_cast<double>(interior), magnitudes / static_cast<double>(interior), true};
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -93,8 +119,8 @@ int main(int argc, char **argv) {
   for (int k = 0; k < warmup; ++k) solver.advance();
 
   isph::StageSeconds total;
-  long iterations = 0, fluid_steps = 0;
-  double simulated = 0.0;
+  long iterations = 0, fluid_steps = 0, density_steps = 0;
+  double simulated = 0.0, density_error_mean = 0.0, density_error_magnitude = 0.0, measuring = 0.0;
   const auto start = Clock::now();
   for (int k = 0; k < steps; ++k) {
     fluid_steps += static_cast<long>(solver.particles().count(isph::ParticleKind::fluid));
@@ -102,8 +128,13 @@ int main(int argc, char **argv) {
     total.add(r);
     iterations += r.ppe.iterations;
     simulated += r.dt;
+    const auto measure = Clock::now();  // not the solver's time: taken out of the wall time below
+    const DensityError e = density_error(solver);
+    if (e.measured) density_error_mean += e.mean, density_error_magnitude += e.mean_magnitude, ++density_steps;
+    measuring += seconds_since(measure);
   }
-  const double wall = seconds_since(start);
+  const double wall = seconds_since(start) - measuring;
+  if (density_steps > 0) density_error_mean /= density_steps, density_error_magnitude /= density_steps;
   // What a peer needs to run the same steps (bench/peers/): the mean Δt, and the simulated time per
   // wall second.
   std::cerr << "measured steps: mean dt " << simulated / steps << " s, " << simulated / wall
@@ -120,11 +151,12 @@ int main(int argc, char **argv) {
       << static_cast<double>(p.size()) * steps / wall << "," << ms(wall) << "," << ms(total.neighbours) << ","
       << ms(total.porous_state) << "," << ms(total.pair_loops) << "," << ms(total.ppe_assembly) << ","
       << ms(total.ppe_transfer) << "," << ms(total.amg_setup) << "," << ms(total.krylov) << ","
-      << double(iterations) / steps << "," << total.amg_rebuilds;
+      << double(iterations) / steps << "," << total.amg_rebuilds << "," << density_error_mean << ","
+      << density_error_magnitude;
   const std::string header =
       "case,label,fluid_particles,particles,threads,steps,setup_s,fluid_particle_steps_per_s,particle_steps_per_s,"
       "ms_per_step,ms_neighbours,ms_porous_state,ms_pair_loops,ms_ppe_assembly,ms_ppe_transfer,ms_amg_setup,"
-      "ms_krylov,ppe_iterations,amg_rebuilds";
+      "ms_krylov,ppe_iterations,amg_rebuilds,density_error,density_error_magnitude";
   std::cout << header << "\n" << row.str() << "\n";
   if (!csv.empty()) {
     const bool fresh = !std::ifstream(csv).good();

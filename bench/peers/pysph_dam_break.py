@@ -81,7 +81,10 @@ class DamBreakPeer(Application):
             row = {"code": code, "fluid_particles": self.fluid_count,
                    "threads": os.environ.get("OMP_NUM_THREADS", ""), "dt": self.options.dt, "steps": steps,
                    "ms_per_step": 1e3 * wall / steps, "fluid_particle_steps_per_s": self.fluid_count * steps / wall,
-                   "simulated_s_per_wall_s": steps * self.options.dt / wall}
+                   "simulated_s_per_wall_s": steps * self.options.dt / wall,
+                   # IISPH iterates until its mean compression |<rho> - rho0|/rho0 is below its
+                   # tolerance: the bound of its density error (SISPH's tolerance is a residual's).
+                   "density_error": self.scheme.scheme.tolerance if self.options.scheme == "iisph" else ""}
             print(row)
             if self.options.bench_csv:
                 fresh = not os.path.exists(self.options.bench_csv)

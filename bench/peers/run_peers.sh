@@ -35,14 +35,16 @@ for scheme in sisph iisph; do  # compile PySPH's generated code once, outside th
   /usr/bin/python3 "$here/pysph_dam_break.py" --scheme "$scheme" --fluid 2000 --dt 1e-4 --steps 2 --warmup 1 \
     --openmp --disable-output -d "$work/compile" -q >/dev/null 2>&1
 done
-echo "code,fluid_particles,threads,dt,steps,ms_per_step,fluid_particle_steps_per_s,simulated_s_per_wall_s" >"$csv"
+# density_error: ours the measured mean compression of the interior fluid (isph_bench), IISPH's its
+# tolerance, the bound it iterates to; the same measure, |<rho> - rho0|/rho0.
+echo "code,fluid_particles,threads,dt,steps,ms_per_step,fluid_particle_steps_per_s,simulated_s_per_wall_s,density_error" >"$csv"
 for fluid in $sizes; do
   for threads in 1 2; do
     "$build/bin/isph_bench" --fluid "$fluid" --threads "$threads" --steps "$steps" --warmup "$warmup" \
       --csv "$work/isph.csv" </dev/null >"$work/isph.out" 2>"$work/isph.err"
     dt=$(sed -n 's/^measured steps: mean dt \([^ ]*\) s.*/\1/p' "$work/isph.err")
     tail -1 "$work/isph.csv" | awk -F, -v t="$threads" -v dt="$dt" -v s="$steps" \
-      '{ printf "isph,%s,%s,%s,%s,%s,%s,%.6g\n", $3, t, dt, s, $10, $8, dt * 1000 / $10 }' >>"$csv"
+      '{ printf "isph,%s,%s,%s,%s,%s,%s,%.6g,%s\n", $3, t, dt, s, $10, $8, dt * 1000 / $10, $20 }' >>"$csv"
     for scheme in $schemes; do
       rm -f "$work/row.csv"
       # shellcheck disable=SC2086 # $extra is words

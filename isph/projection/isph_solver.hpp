@@ -65,6 +65,9 @@ class IsphSolver {
   /// (diagnostics/volumes.hpp); NaN after a step that exchanged particles through the open
   /// boundaries (its sums belong to the set before the exchange).
   double fluid_volume_by_density() const;
+  /// ε_i = Γ_i/Γ_lat(φ_i) − 1 at the start of the last step (formulation §8.4; 0 but for fluid),
+  /// in the particles' order of that step: another size after a step that exchanged particles.
+  const std::vector<double> &last_density_deviation() const { return state_.deviation_k; }
 
  private:
   StepView<dim> view() const { return {context_, neighbours_, particles_, state_}; }
