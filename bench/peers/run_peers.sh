@@ -8,7 +8,8 @@
 #   bench/peers/run_peers.sh [BUILD_DIR] [CSV] [SIZES] [STEPS] [WARMUP] [IISPH_TOLERANCE]
 #       (defaults: build, bench/results/peers.csv, "10000 100000", 40, 10, its own 1e-2)
 # With IISPH_TOLERANCE only IISPH runs, at that relative density error (its --tolerance), e.g.
-# 1e-4, the 0.01 % DFSPH ran at in issue 13's survey.
+# 1e-4, the 0.01 % DFSPH ran at in issue 13's survey; `ours` runs it at the density error our run
+# before it measured (isph_bench's density_error, the same measure), i.e. at equal accuracy.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
@@ -21,7 +22,7 @@ schemes="sisph iisph"
 extra=""
 if [ -n "$tolerance" ]; then
   schemes=iisph
-  extra="--tolerance $tolerance"
+  [ "$tolerance" = ours ] || extra="--tolerance $tolerance"
 fi
 if ! /usr/bin/python3 -c 'import pysph' 2>/dev/null; then
   echo "run_peers.sh: PySPH is not installed (apt-get install python3-pysph)" >&2
@@ -45,6 +46,7 @@ for fluid in $sizes; do
     dt=$(sed -n 's/^measured steps: mean dt \([^ ]*\) s.*/\1/p' "$work/isph.err")
     tail -1 "$work/isph.csv" | awk -F, -v t="$threads" -v dt="$dt" -v s="$steps" \
       '{ printf "isph,%s,%s,%s,%s,%s,%s,%.6g,%s\n", $3, t, dt, s, $10, $8, dt * 1000 / $10, $20 }' >>"$csv"
+    [ "$tolerance" = ours ] && extra="--tolerance $(tail -1 "$work/isph.csv" | cut -d, -f20)"
     for scheme in $schemes; do
       rm -f "$work/row.csv"
       # shellcheck disable=SC2086 # $extra is words
