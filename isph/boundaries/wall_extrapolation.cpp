@@ -16,7 +16,7 @@ void extrapolate_to_walls(const StepContext<dim> &context, const NeighbourList<d
     return p.kind[f] == ParticleKind::fluid && context.grid.displacement(x[b], x[f]).squaredNorm() < support * support;
   };
   walls.offsets.assign(n + 1, 0);
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < n; ++b)
     if (is_boundary(p.kind[b]))
       for (const std::uint32_t *q = neighbours.begin(b); q != neighbours.end(b); ++q)
@@ -28,7 +28,7 @@ void extrapolate_to_walls(const StepContext<dim> &context, const NeighbourList<d
   walls.u_source.assign(n, Vec<dim>::Zero());
   if (with_ghosts) walls.u_ghost.assign(n, Vec<dim>::Zero());
 
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < n; ++b) {
     if (!is_boundary(p.kind[b])) continue;
     std::uint64_t k = walls.offsets[b];
@@ -79,7 +79,7 @@ template <int dim>
 void set_wall_pressures(const WallState<dim> &walls, ParticleSet<dim> &particles) {
   const std::size_t n = particles.size();
   auto &p = particles.pressure;
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t b = 0; b < n; ++b) {
     if (!is_boundary(particles.kind[b])) continue;
     double value = walls.hydrostatic[b];

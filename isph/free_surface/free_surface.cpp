@@ -35,7 +35,7 @@ void classify(const StepContext<dim> &context, const NeighbourList<dim> &neighbo
               const std::vector<Vec<dim>> &drag, ParticleSet<dim> &p, FreeSurface &surface) {
   const std::size_t n = p.size();
   const auto &fs = context.settings.free_surface;
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     const double phi = p.volume_fraction[i], lambda = sums.lambda_min[i];
@@ -65,7 +65,7 @@ void add_surface_band(const StepContext<dim> &context, const NeighbourList<dim> 
   if (band <= 0.0) return;
   const std::size_t n = p.size();
   std::vector<double> band_pressure(n, -1.0);
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid || surface.state[i] != SurfaceState::interior || sums.lambda_min[i] >= band)
       continue;

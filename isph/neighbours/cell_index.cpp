@@ -9,7 +9,7 @@ void CellIndex<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<dim>
   const std::uint64_t keys = grid.key_count(), buckets = member && others_follow ? 2 * keys : keys;
   constexpr std::uint64_t left_out = ~std::uint64_t(0);
   key_.resize(n);
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     const bool in = !member || (*member)[i];
     key_[i] = in ? grid.key(position[i]) : others_follow ? grid.key(position[i]) + keys : left_out;

@@ -2,6 +2,7 @@
 // Particles bucketed by the cell grid: a stable counting sort of the particles by cell key, so the
 // particles of one cell are a contiguous range of `order()`. The neighbour list is built from it,
 // and probes use one built at the current positions to find the particles near a point.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -13,10 +14,14 @@ namespace isph {
 /// Particle loops run in parallel only above this size: below it the fork/join of an OpenMP
 /// region costs more than the loop (and much more when a core is shared).
 constexpr std::size_t parallel_threshold = 4096;
-/// Per-particle loops hand their threads chunks of this many particles in turn (schedule(static,
-/// particle_chunk)): the work per particle is far from uniform along the arrays (the skeleton, which
-/// no loop works on, sits at their end after a re-sort), and contiguous halves left one thread idle.
-constexpr int particle_chunk = 256;
+/// The chunk a per-particle loop over n particles hands to whichever thread is free
+/// (schedule(dynamic, particle_chunk(n))): the work per particle is far from uniform along the
+/// arrays (the skeleton, which no loop works on, sits at their end after a re-sort). A sixteenth
+/// of the arrays, within 256–2048: long enough that a thread reads its neighbours from its own
+/// cache (chunks of 256 handed out in turn did not), short enough that the particles the loops
+/// work on still make several chunks a thread (docs/performance.md, "Stop 32"). Each such loop
+/// writes per-particle results (or a maximum), so which thread takes a chunk changes no result.
+inline int particle_chunk(std::size_t n) { return static_cast<int>(std::clamp<std::size_t>(n / 16, 256, 2048)); }
 
 template <int dim>
 class CellIndex {

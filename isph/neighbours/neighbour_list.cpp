@@ -59,7 +59,7 @@ bool NeighbourList<dim>::refresh(const CellGrid<dim> &grid, const std::vector<Ve
   // renewed lists only grows, so stopping once it passes `at_most` decides as the whole count would.
   bool too_many = false;
   if (reach > 0.0) {
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
     for (std::size_t j = 0; j < n; ++j) {
       if (!moved[j] || (candidate && !(*candidate)[j]) || __atomic_load_n(&too_many, __ATOMIC_RELAXED)) continue;
       cells_.for_each_within(grid, position[j], reach, [&](std::uint32_t k) {

@@ -129,7 +129,7 @@ void kernel_sum_pass(const StepContext<dim> &context, const NeighbourList<dim> &
   else sums.divergence.clear();
   if constexpr (with_viscous) sums.viscous.resize(n);
   else sums.viscous.clear();
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) {
       sums.shepard[i] = 0.0;

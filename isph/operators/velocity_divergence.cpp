@@ -12,7 +12,7 @@ void velocity_divergence(const StepContext<dim> &context, const NeighbourList<di
   const auto &V = p.volume;
   const auto &kernel = context.kernel;
   divergence.assign(n, 0.0);
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     double div = 0.0;

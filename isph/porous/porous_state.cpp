@@ -73,7 +73,7 @@ void evaluate_porous_state(const StepContext<dim> &context, const SkeletonTable<
   const std::size_t n = p.size();
   if (!start_porous_state(context, n, rates)) return;
   const double g = context.gravity.norm();
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     SkeletonSum sum;
@@ -92,7 +92,7 @@ void evaluate_porous_state(const StepContext<dim> &context, const NeighbourList<
   const PorousMedium &medium = context.medium;
   const auto &kernel = context.kernel;
   const auto &x = p.position;
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     SkeletonSum sum;

@@ -14,7 +14,7 @@ void correct_velocities(const StepView<dim> &v, std::vector<Vec<dim>> &u) {
   const auto &kernel = v.context.kernel;
   const StepState<dim> &s = v.state;
   const double dt = s.dt, rho0 = v.context.rho0;
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != ParticleKind::fluid) continue;
     Vec<dim> sum = Vec<dim>::Zero();

@@ -11,7 +11,7 @@ double move_particles(const StepContext<dim> &context, const Prediction<dim> &pr
   auto &x = p.position;
   const auto &u = p.velocity;
   double umax = 0.0;
-#pragma omp parallel for schedule(static, particle_chunk) reduction(max : umax) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) reduction(max : umax) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] == ParticleKind::fluid) {
       x[i] = context.grid.wrap(prediction.x_old[i] + dt * u[i]);

@@ -18,7 +18,7 @@ void predict(const StepContext<dim> &context, const std::vector<Vec<dim>> &visco
   u_star = u;
   prediction.drag_factor.assign(n, 1.0);
   prediction.drag_acceleration.assign(n, Vec<dim>::Zero());
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     const Vec<dim> other = viscous_factor * context.nu * viscous[i] + context.gravity;
@@ -30,7 +30,7 @@ void predict(const StepContext<dim> &context, const std::vector<Vec<dim>> &visco
   }
   prediction.x_old = x;
   prediction.u_old = u;
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i)
     if (p.kind[i] == ParticleKind::fluid || p.kind[i] == ParticleKind::buffer)
       x[i] = context.grid.wrap(prediction.x_old[i] + dt * u_star[i]);

@@ -25,10 +25,10 @@ class TsurutaKhayyerGotoh2013Ds final : public Scheme<dim> {
     std::vector<Vec<dim>> delta(n, Vec<dim>::Zero());
     std::vector<double> size(n);
     for (std::size_t i = 0; i < n; ++i) size[i] = spacing_of_volume<dim>(p.volume[i]);
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       if (p.kind[i] == ParticleKind::fluid) delta[i] = correction_of(v, u, size, i);
-#pragma omp parallel for schedule(static, particle_chunk) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       if (p.kind[i] == ParticleKind::fluid) u[i] += omega_ * delta[i];
   }
