@@ -46,7 +46,12 @@ for fluid in $sizes; do
     dt=$(sed -n 's/^measured steps: mean dt \([^ ]*\) s.*/\1/p' "$work/isph.err")
     tail -1 "$work/isph.csv" | awk -F, -v t="$threads" -v dt="$dt" -v s="$steps" \
       '{ printf "isph,%s,%s,%s,%s,%s,%s,%.6g,%s\n", $3, t, dt, s, $10, $8, dt * 1000 / $10, $20 }' >>"$csv"
-    [ "$tolerance" = ours ] && extra="--tolerance $(tail -1 "$work/isph.csv" | cut -d, -f20)"
+    if [ "$tolerance" = ours ]; then
+      ours=$(tail -1 "$work/isph.csv" | cut -d, -f20)
+      # IISPH would iterate for ever at 0: our run measured no interior fluid
+      awk -v e="$ours" 'BEGIN { exit !(e + 0 > 0) }' || { echo "run_peers.sh: no density error measured at $fluid" >&2; exit 2; }
+      extra="--tolerance $ours"
+    fi
     for scheme in $schemes; do
       rm -f "$work/row.csv"
       # shellcheck disable=SC2086 # $extra is words

@@ -20,7 +20,8 @@ constexpr std::size_t parallel_threshold = 4096;
 /// of the arrays, within 256–2048: long enough that a thread reads its neighbours from its own
 /// cache (chunks of 256 handed out in turn did not), short enough that the particles the loops
 /// work on still make several chunks a thread (docs/performance.md, "Stop 32"). Each such loop
-/// writes per-particle results (or a maximum), so which thread takes a chunk changes no result.
+/// writes per-particle results, a maximum, or marks that only go from 0 to 1 (the lists' refresh),
+/// so which thread takes a chunk changes no result.
 inline int particle_chunk(std::size_t n) { return static_cast<int>(std::clamp<std::size_t>(n / 16, 256, 2048)); }
 
 template <int dim>
