@@ -73,18 +73,20 @@ void split_lower(const SparseRows &A, int begin, int end, AmgVCycle::LowerPart &
   lower.begin = begin;
   lower.end = end;
   lower.offsets.resize(end - begin + 1);
-  lower.diagonal.resize(end - begin);
+  lower.inverse_diagonal.resize(end - begin);
   lower.diagonal_entry.resize(end - begin);
+  lower.upper_begin.resize(end - begin);
   lower.columns.clear();
   lower.values.clear();
   lower.offsets[0] = 0;
   for (int i = begin; i < end; ++i) {
     double diagonal = 0.0;
     int diagonal_entry = -1;
-    bool inside = true;
+    bool inside = true, ascending = true;
     for (int e = A.offsets[i]; e < A.offsets[i + 1]; ++e) {
       const int j = A.columns[e];
       inside = inside && j >= begin && j < end;
+      ascending = ascending && (e == A.offsets[i] || A.columns[e - 1] < j);
       if (j == i) {
         diagonal = A.values[e];
         diagonal_entry = e;
@@ -93,8 +95,9 @@ void split_lower(const SparseRows &A, int begin, int end, AmgVCycle::LowerPart &
         lower.values.push_back(A.values[e]);
       }
     }
-    lower.diagonal[i - begin] = diagonal;
+    lower.inverse_diagonal[i - begin] = diagonal != 0.0 ? 1.0 / diagonal : 0.0;
     lower.diagonal_entry[i - begin] = inside ? diagonal_entry : -1;
+    lower.upper_begin[i - begin] = inside && ascending && diagonal_entry >= 0 && diagonal != 0.0 ? diagonal_entry + 1 : -1;
     lower.offsets[i - begin + 1] = static_cast<int>(lower.columns.size());
   }
 }
@@ -120,7 +123,25 @@ void sweep_from_zero(const AmgVCycle::LowerPart &lower, const double *f, double 
     const int i = lower.begin + n;
     double s = f[i];
     for (int e = offsets[n]; e < offsets[n + 1]; ++e) s -= values[e] * u[columns[e]];
-    if (lower.diagonal[n] != 0.0) u[i] = s / lower.diagonal[n];
+    if (lower.inverse_diagonal[n] != 0.0) u[i] = s * lower.inverse_diagonal[n];
+  }
+}
+
+/// r = f − A u over one block just after sweep_from_zero: a row whose columns lie in the block in
+/// ascending order satisfied its lower part and diagonal in the sweep, so its residual is what its
+/// later columns now contribute, −Σ_{j>i} a_ij u_j: half the row (it differs from the full sum in
+/// the round-off of u_i = s/a_ii). Other rows take the full sum.
+void residual_after_sweep(const SparseRows &A, const AmgVCycle::LowerPart &lower, const double *f, const double *u,
+                          double *r) {
+  for (int i = lower.begin; i < lower.end; ++i) {
+    const int upper = lower.upper_begin[i - lower.begin];
+    if (upper < 0) {
+      r[i] = f[i] - row_dot(A, u, i);
+      continue;
+    }
+    double s = 0.0;
+    for (int e = upper; e < A.offsets[i + 1]; ++e) s -= A.values[e] * u[A.columns[e]];
+    r[i] = s;
   }
 }
 
@@ -139,7 +160,7 @@ void sweep_back(const SparseRows &A, const AmgVCycle::LowerPart &lower, const do
     double s = f[i];
     for (int e = A.offsets[i]; e < d; ++e) s -= A.values[e] * u[A.columns[e]];
     for (int e = d + 1; e < A.offsets[i + 1]; ++e) s -= A.values[e] * u[A.columns[e]];
-    if (A.values[d] != 0.0) u[i] = s / A.values[d];
+    if (A.values[d] != 0.0) u[i] = s * lower.inverse_diagonal[i - begin];
   }
 }
 
@@ -203,7 +224,10 @@ void AmgVCycle::down(const SparseRows &A, Level &level, const double *f, double 
     else
       sweep<true>(A, f, u, nullptr, begin, end);
 #pragma omp barrier
-    for (int i = begin; i < end; ++i) level.r[i] = f[i] - row_dot(A, u, i);
+    if (T == static_cast<int>(level.lower.size()))
+      residual_after_sweep(A, level.lower[t], f, u, level.r.data());
+    else
+      for (int i = begin; i < end; ++i) level.r[i] = f[i] - row_dot(A, u, i);
 #pragma omp barrier
     const auto [coarse_begin, coarse_end] = Block(nc, t, T);
     for (int i = coarse_begin; i < coarse_end; ++i) coarse_f[i] = row_dot(R, level.r.data(), i);

@@ -8,7 +8,11 @@
 // (LU with partial pivoting) on the coarsest, one backward sweep on the way up; the fine level
 // is the current matrix, the coarser ones the set-up's. The sweep down starts from 0, so a row
 // reads only its block's columns before the diagonal: those entries are kept apart, in the row's
-// order (LowerPart), and the sweep reads nothing else. Where BoomerAMG's coarsening stops early
+// order (LowerPart), and the sweep reads nothing else; the residual after it then reads only the
+// columns after the diagonal, which is all a row contributes once the sweep has solved its lower
+// part and diagonal (rows whose columns lie in their block in ascending order: most of the finest
+// level's). The split rows multiply by the diagonal's reciprocal: a division in the sweep's chain of
+// dependent rows cost its latency on every row. Where BoomerAMG's coarsening stops early
 // it relaxes the coarsest level instead of eliminating, and so does this cycle. On several
 // threads each thread sweeps its own block of rows and reads the other blocks' values from
 // before the sweep — what hypre's "hybrid" Gauss–Seidel (relax types 3 and 4) does across MPI
@@ -63,8 +67,11 @@ class AmgVCycle {
   struct LowerPart {
     int begin = 0, end = 0;
     std::vector<int> offsets, columns;  ///< offsets: end − begin + 1, from 0
-    std::vector<double> values, diagonal;
+    std::vector<double> values, inverse_diagonal;  ///< 1/a_ii (0 where a_ii = 0: the row is left alone)
     std::vector<int> diagonal_entry;  ///< −1: a column outside the block, or no diagonal
+    /// The entry after the diagonal where the row's columns lie in the block in ascending order
+    /// (the residual after the sweep down reads from there on); −1 otherwise.
+    std::vector<int> upper_begin;
   };
 
  private:

@@ -238,10 +238,13 @@ std::vector<double> hybrid_cycle(const CsrMatrix &fine, const AmgHierarchy &h, c
   return u[0];
 }
 
-// On two threads the cycle is exactly the plain hybrid cycle above (the same sums in the same
-// order), though its forward sweeps read only each row's lower part within its block. Exact
-// equality is the right measure: any other term or order changes the last bits somewhere.
-TEST(ThreadedAmg, TwoThreadsCycleIsExactlyBlockHybridGaussSeidel) {
+// On two threads the cycle is the plain hybrid cycle above to round-off, though its forward sweeps
+// read only each row's lower part within its block, the residual after them only the columns after
+// the diagonal (the rest the sweep has just solved for), and it multiplies by the diagonal's
+// reciprocal. The entries agree to a few units of round-off (measured: 5.5e-16 of the largest); a
+// residual that skips a row's columns in the other block (the half row taken for such rows too)
+// misses by 0.31 of it.
+TEST(ThreadedAmg, TwoThreadsCycleIsBlockHybridGaussSeidelToRoundOff) {
   const int threads = omp_get_max_threads();
   const CsrMatrix A = nine_point(120, 0.2);
   const std::vector<double> f = smooth_field(A.rows);
@@ -262,9 +265,12 @@ TEST(ThreadedAmg, TwoThreadsCycleIsExactlyBlockHybridGaussSeidel) {
   omp_set_num_threads(threads);
   ASSERT_EQ(team, 2) << "the runtime did not grant two threads";
   const std::vector<double> plain = hybrid_cycle(A, h, f, 2);
-  int differing = 0;
-  for (int i = 0; i < A.rows; ++i) differing += ours[i] != plain[i];
-  EXPECT_EQ(differing, 0) << "of " << A.rows << " rows";
+  double largest = 0.0, difference = 0.0;
+  for (int i = 0; i < A.rows; ++i) {
+    largest = std::max(largest, std::abs(plain[i]));
+    difference = std::max(difference, std::abs(ours[i] - plain[i]));
+  }
+  EXPECT_LE(difference, 1e-14 * largest);
 }
 
 // Out of iterations: not converged, and the residual reported is that of the x returned.
