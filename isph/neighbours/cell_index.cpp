@@ -14,15 +14,18 @@ void CellIndex<dim>::build(const CellGrid<dim> &grid, const std::vector<Vec<dim>
     const bool in = !member || (*member)[i];
     key_[i] = in ? grid.key(position[i]) : others_follow ? grid.key(position[i]) + keys : left_out;
   }
+  // A counting sort with one array of the keys' size: the counts, summed up to each cell's end,
+  // are counted down again as the cell's particles are placed from the last, which leaves each
+  // cell's begin (the next cell's begin is this one's end) and the same stable order.
   cell_begin_.assign(buckets + 1, 0);
-  std::size_t listed = 0;
+  std::uint32_t listed = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (key_[i] != left_out) ++cell_begin_[key_[i] + 1], ++listed;
-  for (std::size_t k = 0; k < buckets; ++k) cell_begin_[k + 1] += cell_begin_[k];
+    if (key_[i] != left_out) ++cell_begin_[key_[i]], ++listed;
+  for (std::size_t k = 1; k < buckets; ++k) cell_begin_[k] += cell_begin_[k - 1];
+  cell_begin_[buckets] = listed;
   order_.resize(listed);
-  fill_.assign(cell_begin_.begin(), cell_begin_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    if (key_[i] != left_out) order_[fill_[key_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = n; i-- > 0;)
+    if (key_[i] != left_out) order_[--cell_begin_[key_[i]]] = static_cast<std::uint32_t>(i);
 }
 
 template class CellIndex<2>;

@@ -115,10 +115,11 @@ class CellIndex {
   }
   template <typename F>
   void for_each_in_key(std::uint64_t k, F &&f) const {
-    for (std::uint64_t s = cell_begin_[k]; s < cell_begin_[k + 1]; ++s) f(order_[s]);
+    for (std::uint32_t s = cell_begin_[k]; s < cell_begin_[k + 1]; ++s) f(order_[s]);
   }
 
-  std::vector<std::uint64_t> key_, cell_begin_, fill_;
+  std::vector<std::uint64_t> key_;
+  std::vector<std::uint32_t> cell_begin_;  ///< per key (and one past the last), into order()
   std::vector<std::uint32_t> order_;
 };
 
