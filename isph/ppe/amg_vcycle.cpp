@@ -68,7 +68,9 @@ struct Block {
       : begin(row_blocks::block_begin(n, block, blocks)), end(row_blocks::block_begin(n, block + 1, blocks)) {}
 };
 
-/// Rows [begin, end) of A's part that a forward sweep from zero reads, into `lower`'s storage.
+/// Rows [begin, end) of A's part that a forward sweep from zero reads, into `lower`'s storage: a
+/// row whose columns lie in the block in ascending order is read in place (its entries before
+/// the diagonal), the others' columns of the block before the diagonal are copied.
 void split_lower(const SparseRows &A, int begin, int end, AmgVCycle::LowerPart &lower) {
   lower.begin = begin;
   lower.end = end;
@@ -83,21 +85,23 @@ void split_lower(const SparseRows &A, int begin, int end, AmgVCycle::LowerPart &
     double diagonal = 0.0;
     int diagonal_entry = -1;
     bool inside = true, ascending = true;
-    for (int e = A.offsets[i]; e < A.offsets[i + 1]; ++e) {
+    for (int e = A.offsets[i], previous = -1; e < A.offsets[i + 1]; ++e) {
       const int j = A.columns[e];
       inside = inside && j >= begin && j < end;
-      ascending = ascending && (e == A.offsets[i] || A.columns[e - 1] < j);
-      if (j == i) {
-        diagonal = A.values[e];
-        diagonal_entry = e;
-      } else if (j >= begin && j < i) {
-        lower.columns.push_back(j);
-        lower.values.push_back(A.values[e]);
-      }
+      ascending = ascending && previous < j;
+      previous = j;
+      if (j == i) diagonal = A.values[e], diagonal_entry = e;
     }
+    const bool in_place = inside && ascending && diagonal_entry >= 0 && diagonal != 0.0;
+    if (!in_place)
+      for (int e = A.offsets[i]; e < A.offsets[i + 1]; ++e)
+        if (const int j = A.columns[e]; j >= begin && j < i) {
+          lower.columns.push_back(j);
+          lower.values.push_back(A.values[e]);
+        }
     lower.inverse_diagonal[i - begin] = diagonal != 0.0 ? 1.0 / diagonal : 0.0;
     lower.diagonal_entry[i - begin] = inside ? diagonal_entry : -1;
-    lower.upper_begin[i - begin] = inside && ascending && diagonal_entry >= 0 && diagonal != 0.0 ? diagonal_entry + 1 : -1;
+    lower.upper_begin[i - begin] = in_place ? diagonal_entry + 1 : -1;
     lower.offsets[i - begin + 1] = static_cast<int>(lower.columns.size());
   }
 }
@@ -116,13 +120,16 @@ void split_lower(const SparseRows &A, std::vector<AmgVCycle::LowerPart> &lower) 
 
 /// The forward Gauss–Seidel sweep from u = 0 over one block, on its lower part: the same sums, in
 /// the same order, as sweep<true> with `before` null, without the terms that are exactly 0.
-void sweep_from_zero(const AmgVCycle::LowerPart &lower, const double *f, double *u) {
+void sweep_from_zero(const SparseRows &A, const AmgVCycle::LowerPart &lower, const double *f, double *u) {
   const int *offsets = lower.offsets.data(), *columns = lower.columns.data();
   const double *values = lower.values.data();
   for (int n = 0; n < lower.end - lower.begin; ++n) {
     const int i = lower.begin + n;
     double s = f[i];
-    for (int e = offsets[n]; e < offsets[n + 1]; ++e) s -= values[e] * u[columns[e]];
+    if (const int upper = lower.upper_begin[n]; upper >= 0)  // in place: the entries before the diagonal
+      for (int e = A.offsets[i]; e < upper - 1; ++e) s -= A.values[e] * u[A.columns[e]];
+    else
+      for (int e = offsets[n]; e < offsets[n + 1]; ++e) s -= values[e] * u[columns[e]];
     if (lower.inverse_diagonal[n] != 0.0) u[i] = s * lower.inverse_diagonal[n];
   }
 }
@@ -220,7 +227,7 @@ void AmgVCycle::down(const SparseRows &A, Level &level, const double *f, double 
     std::fill(u + begin, u + end, 0.0);
     // The full sweep where the lower part is missing or was split for another team.
     if (T == static_cast<int>(level.lower.size()))
-      sweep_from_zero(level.lower[t], f, u);
+      sweep_from_zero(A, level.lower[t], f, u);
     else
       sweep<true>(A, f, u, nullptr, begin, end);
 #pragma omp barrier

@@ -60,17 +60,18 @@ class AmgVCycle {
 
   /// The part of a level's rows that a forward sweep from u = 0 reads, one per thread's block of
   /// rows: the columns of its own block before the diagonal, in the row's order (the block's later
-  /// columns are still 0 and the other blocks' are taken as 0), and the diagonal. For the
-  /// backward sweep, where each row's columns all lie in the block (most rows: they are ordered
-  /// in space), the diagonal's entry in the row: the sweep then reads the row in two runs without
-  /// testing a column.
+  /// columns are still 0 and the other blocks' are taken as 0), and the diagonal. A row whose
+  /// columns lie in the block in ascending order (most of the finest level's: rows are ordered in
+  /// space and assembled sorted) is read in place, its entries before the diagonal; the others'
+  /// are copied. For the backward sweep, where each row's columns all lie in the block, the
+  /// diagonal's entry in the row: the sweep then reads the row in two runs without testing a column.
   struct LowerPart {
     int begin = 0, end = 0;
-    std::vector<int> offsets, columns;  ///< offsets: end − begin + 1, from 0
+    std::vector<int> offsets, columns;  ///< the copied rows' (offsets: end − begin + 1, from 0; empty for rows read in place)
     std::vector<double> values, inverse_diagonal;  ///< 1/a_ii (0 where a_ii = 0: the row is left alone)
     std::vector<int> diagonal_entry;  ///< −1: a column outside the block, or no diagonal
-    /// The entry after the diagonal where the row's columns lie in the block in ascending order
-    /// (the residual after the sweep down reads from there on); −1 otherwise.
+    /// For a row read in place, the entry after its diagonal (the residual after the sweep down
+    /// reads from there on); −1 for a copied row.
     std::vector<int> upper_begin;
   };
 
