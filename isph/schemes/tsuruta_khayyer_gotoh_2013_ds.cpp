@@ -22,35 +22,41 @@ class TsurutaKhayyerGotoh2013Ds final : public Scheme<dim> {
   void correct_velocities(const StepView<dim> &v, std::vector<Vec<dim>> &u) const override {
     const ParticleSet<dim> &p = v.particles;
     const std::size_t n = p.size();
-    std::vector<Vec<dim>> delta(n, Vec<dim>::Zero());
-    std::vector<double> size(n);
-    for (std::size_t i = 0; i < n; ++i) size[i] = spacing_of_volume<dim>(p.volume[i]);
+    const auto &x_old = v.state.prediction.x_old;
+    const double dt = v.state.dt;
+    // Each particle's spacing and end-of-step position, formed once (every pair read them).
+    size_.resize(n);
+    end_.resize(n);
+    delta_.resize(n);
+#pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i) {
+      size_[i] = spacing_of_volume<dim>(p.volume[i]);
+      end_[i] = p.kind[i] == ParticleKind::fluid ? Vec<dim>(x_old[i] + dt * u[i]) : x_old[i];
+    }
 #pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      if (p.kind[i] == ParticleKind::fluid) delta[i] = correction_of(v, u, size, i);
+      if (p.kind[i] == ParticleKind::fluid) delta_[i] = correction_of(v, i);
 #pragma omp parallel for schedule(dynamic, particle_chunk(n)) if (n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      if (p.kind[i] == ParticleKind::fluid) u[i] += omega_ * delta[i];
+      if (p.kind[i] == ParticleKind::fluid) u[i] += omega_ * delta_[i];
   }
 
  private:
   /// Σ over i's pairs of the velocity change that restores α_DS d_ij within the step.
-  Vec<dim> correction_of(const StepView<dim> &v, const std::vector<Vec<dim>> &u, const std::vector<double> &size,
-                         std::size_t i) const {
+  Vec<dim> correction_of(const StepView<dim> &v, std::size_t i) const {
     const ParticleSet<dim> &p = v.particles;
     const auto &grid = v.context.grid;
     const auto &x_old = v.state.prediction.x_old;
     const double dt = v.state.dt;
-    const Vec<dim> hat_i = x_old[i] + dt * u[i];
+    const Vec<dim> hat_i = end_[i];
     Vec<dim> delta = Vec<dim>::Zero();
     const NeighbourList<dim> &neighbours = v.neighbours.all();
     for (const std::uint32_t *q = neighbours.begin(i); q != neighbours.end(i); ++q) {
       const std::uint32_t j = *q;
       const bool fluid = p.kind[j] == ParticleKind::fluid;
       if (!fluid && !is_boundary(p.kind[j])) continue;
-      const Vec<dim> hat_j = fluid ? Vec<dim>(x_old[j] + dt * u[j]) : x_old[j];
-      const Vec<dim> hat = grid.displacement(hat_i, hat_j);
-      const double limit = alpha_ * 0.5 * (size[i] + size[j]);
+      const Vec<dim> hat = grid.displacement(hat_i, end_[j]);
+      const double limit = alpha_ * 0.5 * (size_[i] + size_[j]);
       if (hat.squaredNorm() >= limit * limit) continue;
       const Vec<dim> now = grid.displacement(x_old[i], x_old[j]);
       const double now_norm = now.norm();
@@ -68,6 +74,10 @@ class TsurutaKhayyerGotoh2013Ds final : public Scheme<dim> {
 
   double alpha_;  ///< α_DS
   double omega_;  ///< ω_DS
+  // Scratch of correct_velocities, kept between steps (no allocation per step).
+  mutable std::vector<double> size_;     ///< d_i = V_i^(1/D)
+  mutable std::vector<Vec<dim>> end_;    ///< r̂_i: r^k + Δt u^{k+1} for fluid, r^k for the others
+  mutable std::vector<Vec<dim>> delta_;  ///< Σ_j of the pair corrections (fluid only)
 };
 
 }  // namespace
