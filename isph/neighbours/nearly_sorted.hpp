@@ -23,20 +23,4 @@ void sort_nearly_sorted(It first, It last, int max_descents) {
   }
 }
 
-/// Sorts [first, last) by `less`, keeping equal elements in their order (stable): by insertion if it
-/// has at most `max_descents` adjacent descents, by std::stable_sort otherwise.
-template <typename It, typename Less>
-void stable_sort_nearly_sorted(It first, It last, int max_descents, Less less) {
-  int descents = 0;
-  for (It k = first; k != last && std::next(k) != last && descents <= max_descents; ++k) descents += less(*std::next(k), *k);
-  if (descents == 0) return;
-  if (descents > max_descents) return std::stable_sort(first, last, less);
-  for (It k = first; k != last; ++k) {
-    auto e = std::move(*k);
-    It m = k;
-    for (; m != first && less(e, *std::prev(m)); --m) *m = std::move(*std::prev(m));
-    *m = std::move(e);
-  }
-}
-
 }  // namespace isph

@@ -122,15 +122,15 @@ void PressureEquation<dim>::assemble_block(const StepView<dim> &v, int first, in
 
 template <int dim>
 void PressureEquation<dim>::make_identity_row(int row, double pressure, RowBuffer &buffer) {
-  buffer.append(row, identity_scale_);
+  buffer.add(row, identity_scale_);
   rhs_[row] = identity_scale_ * pressure;
   solution_[row] = pressure;
   anchored_[row] = 1;
 }
 
-// Flattened: the per-pair bookkeeping (RowBuffer::append) inlined, as the compiler does by itself in
-// one large loop body; left as calls they cost 14 % more instructions in the assembly (callgrind,
-// 10^4 particles).
+// Flattened: the per-pair bookkeeping (RowBuffer::add) inlined, as the compiler does by itself in one
+// large loop body; left as calls they cost 14 % more instructions in the assembly (callgrind, 10^4
+// particles).
 template <int dim>
 [[gnu::flatten]] void PressureEquation<dim>::assemble_interior_row(const StepView<dim> &v, int row, RowBuffer &buffer) {
   const ParticleSet<dim> &p = v.particles;
@@ -149,7 +149,11 @@ template <int dim>
   bool diagonal_placed = false;
   for_each_pair(i, v.neighbours.all(), context_.grid, p.position, context_.kernel.support(),
                 [&](std::uint32_t j, const Vec<dim> &r, double d) {
-                  if (!diagonal_placed && j > i) buffer.diagonal = buffer.row_entries, buffer.append(row, 0.0), diagonal_placed = true;
+                  if (!diagonal_placed && j > i) {
+                    if (!buffer.slotted) buffer.diagonal = buffer.row_entries;
+                    buffer.add(row, 0.0);
+                    diagonal_placed = true;
+                  }
                   const bool fluid = kind[j] == ParticleKind::fluid;
                   if (!fluid && !is_boundary(kind[j])) return;
                   const double L = laplacian_(d), Vj = V[j];
@@ -161,37 +165,36 @@ template <int dim>
                       b += c * surface.pressure[j];
                       anchored_[row] = 1;
                     } else {
-                      buffer.append(row_of_[j], -c);
+                      buffer.add(row_of_[j], -c);
                     }
                     return;
                   }
                   b += c * walls.hydrostatic[j];
-                  buffer.shared = buffer.shared || walls.offsets[j] < walls.offsets[j + 1];
+                  if (walls.offsets[j] < walls.offsets[j + 1]) buffer.use_slots();
                   for (std::uint64_t m = walls.offsets[j]; m < walls.offsets[j + 1]; ++m) {
                     const std::uint32_t f = walls.fluid[m];
                     if (!surface.has_equation(f)) {
                       b += c * walls.weight[m] * surface.pressure[f];
                       anchored_[row] = 1;
                     } else {
-                      buffer.append(row_of_[f], -c * walls.weight[m]);
+                      buffer.add(row_of_[f], -c * walls.weight[m]);
                     }
                   }
                 });
   if (context_.settings.ppe.consistency_correction)
     b -= V[i] * moment.dot(momentum_pressure_gradient<dim>(rho0, context_.gravity, s.prediction.drag_acceleration[i]));
-  // Where entries may share a column the diagonal is summed last, after what the walls gave it.
-  if (!diagonal_placed) buffer.diagonal = buffer.row_entries, buffer.append(row, 0.0);
-  if (buffer.shared)
-    buffer.append(row, diagonal);
-  else
+  if (diagonal_placed && !buffer.slotted) {
     buffer.value[buffer.diagonal] += diagonal;
-  buffer.merge(row);
+  } else {
+    if (!buffer.slotted) buffer.diagonal = buffer.row_entries;  // no neighbour came after i
+    buffer.add(row, diagonal);
+  }
   rhs_[row] = b;
   solution_[row] = p.pressure[i];  // warm start from p^k
-  const double net = buffer.value[buffer.diagonal];
+  const double net = buffer.entry(row);
   if (!(net > no_equation_fraction * diagonal)) {
     std::fill(buffer.value.begin(), buffer.value.begin() + buffer.row_entries, 0.0);
-    buffer.value[buffer.diagonal] = identity_scale_;
+    buffer.entry(row) = identity_scale_;
     rhs_[row] = 0.0;
     solution_[row] = 0.0;
     anchored_[row] = 1;

@@ -56,64 +56,70 @@ class PressureEquation {
   /// one line made the assembly at 10^5 on 2 threads 30 ms instead of 20 in some processes (as
   /// malloc happened to place the array).
   struct alignas(64) RowBuffer {
-    std::vector<int> columns, lengths, touched;
+    std::vector<int> columns, lengths, slot, touched;
     std::vector<double> values, value;
     std::vector<std::pair<int, double>> entries;
-    int row_entries = 0;  ///< the current row's: touched[0, row_entries), value[0, row_entries)
-    int diagonal = -1;    ///< the current row's entry of its own column (after merge(), its only one)
-    bool shared = false;  ///< some of the row's entries may share a column (it reached a wall's stencil)
+    int row_entries = 0;   ///< the current row's: touched[0, row_entries), value[0, row_entries)
+    int diagonal = -1;     ///< the current row's entry of its own column, while it appends directly
+    bool slotted = false;  ///< the current row finds its entries by column (it reached a wall's stencil)
+    /// Room for any row of a matrix with `rows` rows (its columns are distinct), so that adding an
+    /// entry never grows a vector: a call in the pair loop made it keep its sums on the stack.
     void prepare(int rows) {
-      if (touched.size() < static_cast<std::size_t>(rows) + 1) grow(rows + 1);
+      if (slot.size() < static_cast<std::size_t>(rows)) slot.resize(rows, -1);  // reset to −1 after each row
+      if (touched.size() < static_cast<std::size_t>(rows)) {
+        touched.resize(rows);
+        value.resize(rows);
+      }
       row_entries = 0;
     }
-    /// Appends an entry; entries of one column are summed by merge(), in the order they came, from
-    /// 0 (0 + v: a −0 entry reads +0, as a running sum from 0 makes it).
-    void append(int column, double v) {
-      if (__builtin_expect(row_entries == static_cast<int>(touched.size()), 0))
-        grow(2 * static_cast<std::size_t>(row_entries));
-      touched[row_entries] = column;
-      value[row_entries++] = 0.0 + v;
-    }
-    /// Sorts the row by column (a canonical row, as Eigen and hypre prefer) and sums the entries of
-    /// each column in the order they were appended, as adding each to its column's running sum
-    /// from 0 would. The columns arrive sorted and distinct where the row has no wall (the
-    /// neighbour list ascends, rows follow particle order and the diagonal's entry is placed where
-    /// it belongs), else nearly sorted (the wall stencils' new columns): a stable insertion sort does
-    /// it in about one pass, a row with more adjacent descents goes to std::stable_sort.
-    static constexpr int max_descents_for_insertion = 8;
-    void merge(int own_column) {
-      const int n = row_entries;
-      if (!shared && std::is_sorted(touched.begin(), touched.begin() + n)) return;
-      entries.resize(n);
-      for (int k = 0; k < n; ++k) entries[k] = {touched[k], value[k]};
-      auto by_column = [](const std::pair<int, double> &a, const std::pair<int, double> &b) { return a.first < b.first; };
-      stable_sort_nearly_sorted(entries.begin(), entries.end(), max_descents_for_insertion, by_column);
-      int m = 0;
-      for (int k = 0; k < n; ++k) {
-        if (m > 0 && touched[m - 1] == entries[k].first) {
-          value[m - 1] += entries[k].second;
-          continue;
-        }
-        touched[m] = entries[k].first;
-        value[m++] = entries[k].second;
+    /// Adds v to the row's entry in `column`. Until the row reaches a wall its columns are distinct
+    /// (its fluid neighbours and itself), so an entry is appended as it comes; a wall's stencil can
+    /// repeat a column, so from then on the row finds its entries through `slot`. Either way an
+    /// entry is its running sum from 0 in the order its terms came.
+    void add(int column, double v) {
+      if (!slotted) {
+        touched[row_entries] = column;
+        value[row_entries++] = 0.0 + v;
+        return;
       }
-      row_entries = m;
-      diagonal = static_cast<int>(std::lower_bound(touched.begin(), touched.begin() + m, own_column) - touched.begin());
+      int &s = slot[column];
+      if (s < 0) {
+        s = row_entries++;
+        touched[s] = column;
+        value[s] = 0.0;
+      }
+      value[s] += v;
     }
-    /// Appends the (merged) row to the block's arrays.
+    /// Before the first of a wall's stencil entries: the row's entries so far get their slots.
+    void use_slots() {
+      if (slotted) return;
+      for (int k = 0; k < row_entries; ++k) slot[touched[k]] = k;
+      slotted = true;
+    }
+    /// The current row's entry of `column`, which it has.
+    double &entry(int column) { return value[slotted ? slot[column] : diagonal]; }
+    /// Appends the row, sorted by column (a canonical row, as Eigen and hypre prefer). The columns
+    /// arrive sorted where the row has no wall (the neighbour list ascends, rows follow particle
+    /// order and the diagonal's entry is made where it belongs), else nearly sorted (the wall
+    /// stencils' new columns), so an insertion sort does it in about one pass; a row with more
+    /// adjacent descents goes to std::sort (the same result: columns are unique).
+    static constexpr int max_descents_for_insertion = 8;
     void finish_row() {
-      columns.insert(columns.end(), touched.begin(), touched.begin() + row_entries);
-      values.insert(values.end(), value.begin(), value.begin() + row_entries);
-      lengths.push_back(row_entries);
+      const std::size_t n = row_entries;
+      if (!std::is_sorted(touched.begin(), touched.begin() + n)) {  // sorted in place, by pairs
+        entries.resize(n);
+        for (std::size_t k = 0; k < n; ++k) entries[k] = {touched[k], value[k]};
+        sort_nearly_sorted(entries.begin(), entries.end(), max_descents_for_insertion);
+        for (std::size_t k = 0; k < n; ++k) std::tie(touched[k], value[k]) = entries[k];
+      }
+      columns.insert(columns.end(), touched.begin(), touched.begin() + n);
+      values.insert(values.end(), value.begin(), value.begin() + n);
+      if (slotted)
+        for (std::size_t k = 0; k < n; ++k) slot[touched[k]] = -1;
+      lengths.push_back(static_cast<int>(n));
       row_entries = 0;
       diagonal = -1;
-      shared = false;
-    }
-
-   private:
-    [[gnu::noinline]] void grow(std::size_t size) {
-      touched.resize(size);
-      value.resize(size);
+      slotted = false;
     }
   };
 
