@@ -8,8 +8,10 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "isph/ppe/pattern_reach.hpp"
+#include "isph/ppe/row_blocks.hpp"
 
 namespace isph {
 namespace {
@@ -112,6 +114,45 @@ TEST(PatternReach, FollowsPathsAgainstTheRowOrder) {
   follow_from(A, from_middle, stack);
   EXPECT_EQ(std::count(from_middle.begin(), from_middle.end(), 1), n);
   EXPECT_TRUE(stack.empty());
+}
+
+// On two threads each sweeps its block, marking rows of the other's as it goes: the same components,
+// on patterns large enough to be split (clusters across the blocks' boundary, spatial and
+// shuffled), and on a path that crosses the boundary against the first sweep.
+TEST(PatternReach, TwoThreadsMarkTheSameComponents) {
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  int team = 0;
+#pragma omp parallel
+#pragma omp single
+  team = omp_get_num_threads();
+  std::mt19937 rng(5);
+  int partly_reached = 0;
+  for (const bool shuffled : {false, true})
+    for (int trial = 0; trial < 4; ++trial) {
+      const auto adjacency = clustered_pattern(8, 600, shuffled, rng);
+      const CsrMatrix A = pattern_of(adjacency);
+      ASSERT_GE(A.rows, 2 * row_blocks::parallel_rows);
+      std::vector<std::uint8_t> mark(A.rows, 0);
+      std::uniform_int_distribution<int> row(0, A.rows - 1);
+      for (int k = 0; k < 4; ++k) mark[row(rng)] = 1;
+      const std::vector<std::uint8_t> expected = breadth_first(adjacency, mark);
+      std::vector<int> stack;
+      close_reached(A, mark, stack);
+      EXPECT_EQ(mark, expected) << (shuffled ? "shuffled" : "spatial") << " trial " << trial;
+      partly_reached += std::count(expected.begin(), expected.end(), 0) > 0;
+    }
+  std::vector<int> straight(6000);
+  std::iota(straight.begin(), straight.end(), 0);
+  const CsrMatrix path = pattern_of(path_through(straight));
+  std::vector<std::uint8_t> mark(path.rows, 0);
+  mark[path.rows - 1] = 1;
+  std::vector<int> stack;
+  close_reached(path, mark, stack);
+  omp_set_num_threads(threads);
+  ASSERT_EQ(team, 2) << "the runtime did not grant two threads";
+  EXPECT_EQ(mark, std::vector<std::uint8_t>(path.rows, 1));
+  EXPECT_GT(partly_reached, 2);
 }
 
 }  // namespace
