@@ -77,7 +77,7 @@ void split_lower(const SparseRows &A, int begin, int end, AmgVCycle::LowerPart &
   lower.offsets.resize(end - begin + 1);
   lower.inverse_diagonal.resize(end - begin);
   lower.diagonal_entry.resize(end - begin);
-  lower.upper_begin.resize(end - begin);
+  lower.in_place.resize(end - begin);
   lower.columns.clear();
   lower.values.clear();
   lower.offsets[0] = 0;
@@ -101,7 +101,7 @@ void split_lower(const SparseRows &A, int begin, int end, AmgVCycle::LowerPart &
         }
     lower.inverse_diagonal[i - begin] = diagonal != 0.0 ? 1.0 / diagonal : 0.0;
     lower.diagonal_entry[i - begin] = inside ? diagonal_entry : -1;
-    lower.upper_begin[i - begin] = in_place ? diagonal_entry + 1 : -1;
+    lower.in_place[i - begin] = in_place;
     lower.offsets[i - begin + 1] = static_cast<int>(lower.columns.size());
   }
 }
@@ -126,8 +126,8 @@ void sweep_from_zero(const SparseRows &A, const AmgVCycle::LowerPart &lower, con
   for (int n = 0; n < lower.end - lower.begin; ++n) {
     const int i = lower.begin + n;
     double s = f[i];
-    if (const int upper = lower.upper_begin[n]; upper >= 0)  // in place: the entries before the diagonal
-      for (int e = A.offsets[i]; e < upper - 1; ++e) s -= A.values[e] * u[A.columns[e]];
+    if (lower.in_place[n])  // the entries before the diagonal
+      for (int e = A.offsets[i]; e < lower.diagonal_entry[n]; ++e) s -= A.values[e] * u[A.columns[e]];
     else
       for (int e = offsets[n]; e < offsets[n + 1]; ++e) s -= values[e] * u[columns[e]];
     if (lower.inverse_diagonal[n] != 0.0) u[i] = s * lower.inverse_diagonal[n];
@@ -141,13 +141,12 @@ void sweep_from_zero(const SparseRows &A, const AmgVCycle::LowerPart &lower, con
 void residual_after_sweep(const SparseRows &A, const AmgVCycle::LowerPart &lower, const double *f, const double *u,
                           double *r) {
   for (int i = lower.begin; i < lower.end; ++i) {
-    const int upper = lower.upper_begin[i - lower.begin];
-    if (upper < 0) {
+    if (!lower.in_place[i - lower.begin]) {
       r[i] = f[i] - row_dot(A, u, i);
       continue;
     }
     double s = 0.0;
-    for (int e = upper; e < A.offsets[i + 1]; ++e) s -= A.values[e] * u[A.columns[e]];
+    for (int e = lower.diagonal_entry[i - lower.begin] + 1; e < A.offsets[i + 1]; ++e) s -= A.values[e] * u[A.columns[e]];
     r[i] = s;
   }
 }

@@ -7,17 +7,18 @@
 // zero guess, one forward Gauss–Seidel sweep on each level on the way down, Gaussian elimination
 // (LU with partial pivoting) on the coarsest, one backward sweep on the way up; the fine level
 // is the current matrix, the coarser ones the set-up's. The sweep down starts from 0, so a row
-// reads only its block's columns before the diagonal: those entries are kept apart, in the row's
-// order (LowerPart), and the sweep reads nothing else; the residual after it then reads only the
-// columns after the diagonal, which is all a row contributes once the sweep has solved its lower
-// part and diagonal (rows whose columns lie in their block in ascending order: most of the finest
-// level's). The split rows multiply by the diagonal's reciprocal: a division in the sweep's chain of
-// dependent rows cost its latency on every row. Where BoomerAMG's coarsening stops early
-// it relaxes the coarsest level instead of eliminating, and so does this cycle. On several
+// reads only its block's columns before the diagonal, and nothing else. Where a row's columns lie
+// in its block in ascending order (most of the finest level's) those are its first entries, read
+// in place, and the residual after the sweep reads only the entries after the diagonal, all a row
+// contributes once the sweep has solved its lower part and diagonal; the other rows' lower parts
+// are kept apart in the row's order (LowerPart). The split rows multiply by the diagonal's
+// reciprocal: a division in the sweep's chain of dependent rows cost its latency on every row.
+// Where BoomerAMG's coarsening stops early it relaxes the coarsest level instead of eliminating, and so does this cycle. On several
 // threads each thread sweeps its own block of rows and reads the other blocks' values from
 // before the sweep — what hypre's "hybrid" Gauss–Seidel (relax types 3 and 4) does across MPI
 // ranks or threads — so the result depends on the thread count but not on the run
 // (docs/performance.md, "Stop 25").
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -70,9 +71,9 @@ class AmgVCycle {
     std::vector<int> offsets, columns;  ///< the copied rows' (offsets: end − begin + 1, from 0; empty for rows read in place)
     std::vector<double> values, inverse_diagonal;  ///< 1/a_ii (0 where a_ii = 0: the row is left alone)
     std::vector<int> diagonal_entry;  ///< −1: a column outside the block, or no diagonal
-    /// For a row read in place, the entry after its diagonal (the residual after the sweep down
-    /// reads from there on); −1 for a copied row.
-    std::vector<int> upper_begin;
+    /// The row is read in place (its diagonal_entry splits it; the residual after the sweep down
+    /// reads what follows the diagonal), not copied.
+    std::vector<std::uint8_t> in_place;
   };
 
  private:

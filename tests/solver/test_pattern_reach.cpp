@@ -60,23 +60,32 @@ std::vector<std::vector<int>> clustered_pattern(int clusters, int per_cluster, b
   return adjacency;
 }
 
+/// One trial: a clustered pattern with `marks` random rows marked, closed by close_reached. Success
+/// when it marks what a breadth-first search marks and leaves the stack empty; `partly_reached`
+/// counts the trials where some rows stay unreached.
+::testing::AssertionResult closes_as_breadth_first(int clusters, int per_cluster, int marks, bool shuffled,
+                                                   std::mt19937 &rng, int &partly_reached) {
+  const auto adjacency = clustered_pattern(clusters, per_cluster, shuffled, rng);
+  const CsrMatrix A = pattern_of(adjacency);
+  std::vector<std::uint8_t> mark(A.rows, 0);
+  std::uniform_int_distribution<int> row(0, A.rows - 1);
+  for (int k = 0; k < marks; ++k) mark[row(rng)] = 1;
+  const std::vector<std::uint8_t> expected = breadth_first(adjacency, mark);
+  std::vector<int> stack;
+  close_reached(A, mark, stack);
+  partly_reached += std::count(expected.begin(), expected.end(), 0) > 0;
+  if (mark != expected) return ::testing::AssertionFailure() << "not the breadth-first search's marks";
+  if (!stack.empty()) return ::testing::AssertionFailure() << "the stack is not empty";
+  return ::testing::AssertionSuccess();
+}
+
 TEST(PatternReach, MarksTheComponentsOfTheMarkedRowsInAnyRowOrder) {
   std::mt19937 rng(11);
   int partly_reached = 0;
   for (const bool shuffled : {false, true})
-    for (int trial = 0; trial < 20; ++trial) {
-      const auto adjacency = clustered_pattern(4, 150, shuffled, rng);
-      const CsrMatrix A = pattern_of(adjacency);
-      std::vector<std::uint8_t> mark(A.rows, 0);
-      std::uniform_int_distribution<int> row(0, A.rows - 1);
-      for (int k = 0; k < 3; ++k) mark[row(rng)] = 1;
-      const std::vector<std::uint8_t> expected = breadth_first(adjacency, mark);
-      std::vector<int> stack;
-      close_reached(A, mark, stack);
-      ASSERT_EQ(mark, expected) << (shuffled ? "shuffled" : "spatial") << " trial " << trial;
-      EXPECT_TRUE(stack.empty());
-      partly_reached += std::count(expected.begin(), expected.end(), 0) > 0;
-    }
+    for (int trial = 0; trial < 20; ++trial)
+      ASSERT_TRUE(closes_as_breadth_first(4, 150, 3, shuffled, rng, partly_reached))
+          << (shuffled ? "shuffled" : "spatial") << " trial " << trial;
   EXPECT_GT(partly_reached, 10);  // some rows stay unreached: the components matter
 }
 
@@ -129,19 +138,9 @@ TEST(PatternReach, TwoThreadsMarkTheSameComponents) {
   std::mt19937 rng(5);
   int partly_reached = 0;
   for (const bool shuffled : {false, true})
-    for (int trial = 0; trial < 4; ++trial) {
-      const auto adjacency = clustered_pattern(8, 600, shuffled, rng);
-      const CsrMatrix A = pattern_of(adjacency);
-      ASSERT_GE(A.rows, 2 * row_blocks::parallel_rows);
-      std::vector<std::uint8_t> mark(A.rows, 0);
-      std::uniform_int_distribution<int> row(0, A.rows - 1);
-      for (int k = 0; k < 4; ++k) mark[row(rng)] = 1;
-      const std::vector<std::uint8_t> expected = breadth_first(adjacency, mark);
-      std::vector<int> stack;
-      close_reached(A, mark, stack);
-      EXPECT_EQ(mark, expected) << (shuffled ? "shuffled" : "spatial") << " trial " << trial;
-      partly_reached += std::count(expected.begin(), expected.end(), 0) > 0;
-    }
+    for (int trial = 0; trial < 4; ++trial)  // 4 800 rows: two blocks of at least parallel_rows
+      EXPECT_TRUE(closes_as_breadth_first(8, 600, 4, shuffled, rng, partly_reached))
+          << (shuffled ? "shuffled" : "spatial") << " trial " << trial;
   std::vector<int> straight(6000);
   std::iota(straight.begin(), straight.end(), 0);
   const CsrMatrix path = pattern_of(path_through(straight));
@@ -153,6 +152,7 @@ TEST(PatternReach, TwoThreadsMarkTheSameComponents) {
   ASSERT_EQ(team, 2) << "the runtime did not grant two threads";
   EXPECT_EQ(mark, std::vector<std::uint8_t>(path.rows, 1));
   EXPECT_GT(partly_reached, 2);
+  static_assert(8 * 600 >= 2 * row_blocks::parallel_rows, "the pattern must make two blocks");
 }
 
 }  // namespace
