@@ -170,6 +170,28 @@ void sweep_back(const SparseRows &A, const AmgVCycle::LowerPart &lower, const do
   }
 }
 
+/// A u over one block just after sweep_back (every block's sweep done): a row read in place solved
+/// a_ii u_i = f_i − Σ_{j>i} a_ij u_j − Σ_{j<i} a_ij before_j, its earlier columns still holding their
+/// values from before the sweep, so (A u)_i = f_i + Σ_{j<i} a_ij (u_j − before_j): the entries before
+/// the diagonal only (it differs from the full product in the round-off of u_i = s/a_ii). Other rows
+/// take the full product.
+void product_after_sweep_back(const SparseRows &A, const AmgVCycle::LowerPart &lower, const double *f, const double *u,
+                              const double *before, double *Au) {
+  for (int i = lower.begin; i < lower.end; ++i) {
+    const int n = i - lower.begin;
+    if (!lower.in_place[n]) {
+      Au[i] = row_dot(A, u, i);
+      continue;
+    }
+    double s = f[i];
+    for (int e = A.offsets[i]; e < lower.diagonal_entry[n]; ++e) {
+      const int j = A.columns[e];
+      s += A.values[e] * (u[j] - before[j]);
+    }
+    Au[i] = s;
+  }
+}
+
 }  // namespace
 
 void AmgVCycle::rebuild(const AmgHierarchy &h) {
@@ -240,20 +262,27 @@ void AmgVCycle::down(const SparseRows &A, Level &level, const double *f, double 
   });
 }
 
-void AmgVCycle::up(const SparseRows &A, Level &level, const double *f, double *u,
-                   const std::vector<double> &coarse_u) {
+void AmgVCycle::up(const SparseRows &A, Level &level, const double *f, double *u, const std::vector<double> &coarse_u,
+                   double *Au) {
   const int n = A.rows;
   const SparseRows &P = level.P;
   row_blocks::in_blocks(n, [&](int t, int T) {
     const auto [begin, end] = Block(n, t, T);
     for (int i = begin; i < end; ++i) u[i] += row_dot(P, coarse_u.data(), i);
-    if (T > 1) std::copy(u + begin, u + end, level.before.data() + begin);
+    if (T > 1 || Au) std::copy(u + begin, u + end, level.before.data() + begin);
 #pragma omp barrier
     // The split rows where they were made for this team (not on the coarsest level).
-    if (T == static_cast<int>(level.lower.size()))
+    const bool split = T == static_cast<int>(level.lower.size());
+    if (split)
       sweep_back(A, level.lower[t], f, u, T > 1 ? level.before.data() : nullptr);
     else
       sweep<false>(A, f, u, T > 1 ? level.before.data() : nullptr, begin, end);
+    if (!Au) return;
+#pragma omp barrier
+    if (split)
+      product_after_sweep_back(A, level.lower[t], f, u, level.before.data(), Au);
+    else
+      for (int i = begin; i < end; ++i) Au[i] = row_dot(A, u, i);
   });
 }
 
@@ -264,13 +293,16 @@ void AmgVCycle::use_fine(const CsrMatrix &fine) {
   if (levels() > 1) split_lower(fine_, levels_[0].lower);
 }
 
-void AmgVCycle::apply(const double *f, double *u) {
+void AmgVCycle::apply(const double *f, double *u, double *Au) {
   const int L = levels();
   if (L == 0) throw std::logic_error("AmgVCycle: no hierarchy");
   if (fine_.rows != levels_[0].A.rows) throw std::logic_error("AmgVCycle: no fine matrix of the hierarchy's size");
   const SparseRows &A0 = fine_;
   if (L == 1) {
     relax_coarsest(coarsest_sweeps_ == 0 ? levels_[0].A : A0, f, u, levels_[0].before);
+    if (Au) row_blocks::for_each_block(A0.rows, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) Au[i] = row_dot(A0, u, i);
+    });
     return;
   }
   auto op = [&](int l) -> const SparseRows & { return l == 0 ? A0 : levels_[l].A; };
@@ -279,7 +311,7 @@ void AmgVCycle::apply(const double *f, double *u) {
   for (int l = 0; l + 1 < L; ++l) down(op(l), levels_[l], rhs(l), sol(l), levels_[l + 1].f);
   Level &c = levels_.back();
   relax_coarsest(c.A, c.f.data(), c.u.data(), c.before);
-  for (int l = L - 2; l >= 0; --l) up(op(l), levels_[l], rhs(l), sol(l), levels_[l + 1].u);
+  for (int l = L - 2; l >= 0; --l) up(op(l), levels_[l], rhs(l), sol(l), levels_[l + 1].u, l == 0 ? Au : nullptr);
 }
 
 }  // namespace isph

@@ -56,8 +56,10 @@ class AmgVCycle {
   /// apply()s that follow, until it changes: call it again for another matrix or new values.
   void use_fine(const CsrMatrix &fine);
 
-  /// u ≈ A⁻¹ f by one cycle from u = 0.
-  void apply(const double *f, double *u);
+  /// u ≈ A⁻¹ f by one cycle from u = 0; where `Au` is not null, also A u with the finest level's
+  /// operator, formed from the last sweep's sums: a row read in place takes only its entries before
+  /// the diagonal, about half the work of the product.
+  void apply(const double *f, double *u, double *Au = nullptr);
 
   /// The part of a level's rows that a forward sweep from u = 0 reads, one per thread's block of
   /// rows: the columns of its own block before the diagonal, in the row's order (the block's later
@@ -86,7 +88,8 @@ class AmgVCycle {
   };
 
   void down(const SparseRows &A, Level &level, const double *f, double *u, std::vector<double> &coarse_f);
-  void up(const SparseRows &A, Level &level, const double *f, double *u, const std::vector<double> &coarse_u);
+  void up(const SparseRows &A, Level &level, const double *f, double *u, const std::vector<double> &coarse_u,
+          double *Au);
   void relax_coarsest(const SparseRows &A, const double *f, double *u, std::vector<double> &before);
 
   std::vector<Level> levels_;

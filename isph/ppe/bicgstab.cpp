@@ -16,13 +16,11 @@ using row_blocks::for_each_block;
 using row_blocks::sum_blocks;
 using krylov_vectors::residual;
 
-/// y = A x; returns (⟨a, y⟩, ⟨b, y⟩).
-std::array<double, 2> multiply_and_dot(const SparseRows &A, const double *x, double *y, const double *a,
-                                       const double *b) {
-  return sum_blocks<2>(A.rows, [&](int begin, int end) {
+/// (⟨a, y⟩, ⟨b, y⟩).
+std::array<double, 2> dots(int n, const double *y, const double *a, const double *b) {
+  return sum_blocks<2>(n, [&](int begin, int end) {
     double ay = 0.0, by = 0.0;
     for (int i = begin; i < end; ++i) {
-      y[i] = row_dot(A, x, i);
       ay += a[i] * y[i];
       by += b[i] * y[i];
     }
@@ -86,8 +84,8 @@ KrylovResult Bicgstab::solve(const CsrMatrix &matrix, const double *b, double *x
   int it = 0;
   while (rr > limit && it < max_iterations) {
     ++it;
-    M(p, v);
-    const auto [r0q, qq] = multiply_and_dot(A, v, q, r0, q);
+    M(p, v, q);  // v = M⁻¹ p, q = A v
+    const auto [r0q, qq] = dots(n, q, r0, q);
     if (negligible(r0q, std::sqrt(r0r0 * qq))) {
       restart();
       continue;
@@ -98,8 +96,8 @@ KrylovResult Bicgstab::solve(const CsrMatrix &matrix, const double *b, double *x
       if (confirmed()) break;
       continue;
     }
-    M(r, v);
-    const auto [sr, ss] = multiply_and_dot(A, v, s, r, s);
+    M(r, v, s);  // v = M⁻¹ r, s = A v
+    const auto [sr, ss] = dots(n, s, r, s);
     const double omega = ss > 0.0 ? sr / ss : 0.0;
     const auto [rr_new, rho_new] = update(n, omega, v, s, x, r, r0);
     rr = rr_new;

@@ -70,12 +70,11 @@ KrylovResult Gmres::solve(const CsrMatrix &matrix, const double *b, double *x, c
       return std::array<double, 1>{ww};
     })[0];
   };
-  // w = A z, with ⟨u_l, w⟩ for l ≤ j formed in the same pass.
-  auto multiply_and_project = [&](const double *z, double *w, int j) {
+  // ⟨u_l, w⟩ for l ≤ j.
+  auto project = [&](const double *w, int j) {
     return sum_blocks<m_max + 1>(n, [&](int begin, int end) {
       Sums s{};
       by_chunks(begin, end, [&](int c, int e) {
-        for (int i = c; i < e; ++i) w[i] = row_dot(A, z, i);
         for (int l = 0; l <= j; ++l) s[l] += dot(v_[l].data(), w, c, e);
       });
       return s;
@@ -99,10 +98,10 @@ KrylovResult Gmres::solve(const CsrMatrix &matrix, const double *b, double *x, c
       ++it;
       const int j = m;
       double *z = basis(z_, j), *w = basis(v_, j + 1);
-      M(v_[j].data(), z);  // z = η_j M⁻¹ v_j
-      // w = A z = η_j A M⁻¹ v_j. Its part along v_l, a_l u_l with a_l = ⟨u_l, w⟩ / η_l², is
-      // removed: the Arnoldi coefficient is a_l η_l / η_j, the remainder's length √ww / η_j.
-      const Sums d = multiply_and_project(z, w, j);
+      M(v_[j].data(), z, w);  // z = η_j M⁻¹ v_j, w = A z = η_j A M⁻¹ v_j
+      // The part of w along v_l, a_l u_l with a_l = ⟨u_l, w⟩ / η_l², is removed: the Arnoldi
+      // coefficient is a_l η_l / η_j, the remainder's length √ww / η_j.
+      const Sums d = project(w, j);
       Sums a{};
       for (int l = 0; l <= j; ++l) a[l] = d[l] / (eta[l] * eta[l]);
       const double ww = subtract(w, j, a);

@@ -442,7 +442,7 @@ class HypreAmgSolver final : public LinearSolver {
     double *solution = map.identity ? x.data() : ordered_x_.data();
     cycle_.use_fine(fine);
     const KrylovResult k = krylov_->solve(
-        fine, rhs, solution, [&](const double *v, double *z) { cycle_.apply(v, z); }, settings_.tolerance,
+        fine, rhs, solution, [&](const double *v, double *z, double *Az) { cycle_.apply(v, z, Az); }, settings_.tolerance,
         settings_.max_iterations);
     if (!map.identity)
       for (std::size_t r = 0; r < x.size(); ++r) x[r] = ordered_x_[map.to_setup[r]];

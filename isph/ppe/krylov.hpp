@@ -20,8 +20,9 @@ struct KrylovResult {
 
 class KrylovMethod {
  public:
-  /// z = M⁻¹ v (z is overwritten).
-  using Preconditioner = std::function<void(const double *v, double *z)>;
+  /// z = M⁻¹ v (z is overwritten) and Az = A z with the matrix being solved: the V-cycle forms the
+  /// product from its last sweep for about half the work of a separate one (amg_vcycle.hpp).
+  using Preconditioner = std::function<void(const double *v, double *z, double *Az)>;
 
   virtual ~KrylovMethod() = default;
   /// Solves A x = b to ‖b − A x‖ ≤ tolerance ‖b‖; x holds the initial guess on entry.

@@ -4,6 +4,7 @@
 // (hybrid Gauss–Seidel), which costs no iterations, and repeated solves are bit-identical.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -129,8 +130,12 @@ TEST_F(OneThread, SolvesAsHypresKrylovMethodsDo) {
 TEST_F(OneThread, GmresConvergesThroughRestarts) {
   const CsrMatrix A = nine_point(40, 0.2);
   const std::vector<double> b = smooth_field(A.rows);
-  const KrylovMethod::Preconditioner identity = [&](const double *v, double *z) {
+  const KrylovMethod::Preconditioner identity = [&](const double *v, double *z, double *Az) {
     std::copy(v, v + A.rows, z);
+    for (int i = 0; i < A.rows; ++i) {
+      Az[i] = 0.0;
+      for (int e = A.row_offsets[i]; e < A.row_offsets[i + 1]; ++e) Az[i] += A.values[e] * z[A.columns[e]];
+    }
   };
   Gmres gmres;
   std::vector<double> x(A.rows, 0.0);
@@ -271,6 +276,47 @@ TEST(ThreadedAmg, TwoThreadsCycleIsBlockHybridGaussSeidelToRoundOff) {
     difference = std::max(difference, std::abs(ours[i] - plain[i]));
   }
   EXPECT_LE(difference, 1e-14 * largest);
+}
+
+// The product A u the cycle forms from its last sweep (the Krylov methods' A M⁻¹ v): a row read in
+// place takes f_i + Σ_{j<i} a_ij (u_j − u_j before the sweep), which is (A u)_i up to the round-off of
+// u_i = s/a_ii; rows whose columns are not in ascending order (every seventh row here, reversed) or
+// cross a block take the full product. On 1 and 2 threads it agrees with the product of the cycle's
+// own u to 1e-12 of the largest |a_ij u_j| (measured: 3.5e-16 on 1 and on 2 threads), and the
+// cycle's u is the same to the bit with or without it. Taking the entries after the diagonal
+// instead misses by 0.12 of that scale, u_j alone instead of its change by 0.5.
+TEST(ThreadedAmg, ProductFromTheLastSweepIsTheMatrixProductToRoundOff) {
+  const int threads = omp_get_max_threads();
+  CsrMatrix A = nine_point(120, 0.2);
+  for (int i = 0; i < A.rows; i += 7) {
+    std::reverse(A.columns.begin() + A.row_offsets[i], A.columns.begin() + A.row_offsets[i + 1]);
+    std::reverse(A.values.begin() + A.row_offsets[i], A.values.begin() + A.row_offsets[i + 1]);
+  }
+  const std::vector<double> f = smooth_field(A.rows);
+  const BoomerAmg boomeramg(A);
+  const AmgHierarchy h = boomeramg.hierarchy();
+  for (const int team : {1, 2}) {
+    omp_set_num_threads(team);
+    AmgVCycle cycle;
+    cycle.rebuild(h);
+    cycle.use_fine(A);
+    std::vector<double> u(A.rows, 1.0), plain_u(A.rows, 1.0), Au(A.rows, 0.0);
+    cycle.apply(f.data(), u.data(), Au.data());
+    cycle.apply(f.data(), plain_u.data());
+    omp_set_num_threads(threads);
+    EXPECT_EQ(u, plain_u) << team << " threads";
+    double scale = 0.0, difference = 0.0;
+    for (int i = 0; i < A.rows; ++i) {
+      double product = 0.0;
+      for (int e = A.row_offsets[i]; e < A.row_offsets[i + 1]; ++e) {
+        product += A.values[e] * u[A.columns[e]];
+        scale = std::max(scale, std::abs(A.values[e] * u[A.columns[e]]));
+      }
+      difference = std::max(difference, std::abs(Au[i] - product));
+    }
+    std::printf("  %d threads: max |(A u) - product| = %.1e of max |a_ij u_j|\n", team, difference / scale);
+    EXPECT_LE(difference, 1e-12 * scale) << team << " threads";
+  }
 }
 
 // Out of iterations: not converged, and the residual reported is that of the x returned.
