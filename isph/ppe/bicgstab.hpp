@@ -2,9 +2,10 @@
 // Right-preconditioned BiCGSTAB (van der Vorst 1992) on the OpenMP threads, as hypre's
 // (krylov/bicgstab.c) is organised: the residual it tests is b − A x itself, relative to ‖b‖, and
 // a converged recursive residual is confirmed against the true one before it is accepted (else
-// the method restarts from the true residual). The matrix–vector products and the vector
-// updates run by row blocks, with the inner products they need formed in the same pass and
-// added in block order (row_blocks.hpp): deterministic for a given thread count.
+// the method restarts from the true residual). The products A M⁻¹ v come with M⁻¹ v from the
+// V-cycle's last sweep (krylov.hpp); the vector updates run by row blocks, with the inner products
+// they need formed in the same pass and added in block order (row_blocks.hpp): deterministic for a
+// given thread count.
 #include <vector>
 
 #include "isph/ppe/krylov.hpp"

@@ -3,8 +3,8 @@
 // V-cycle per iteration where BiCGSTAB takes two, and minimises the true residual over the space
 // it has built, so it reaches the tolerance in fewer V-cycles (docs/performance.md, "Stop 31").
 // The preconditioned directions z_j = M⁻¹ u_j are kept, so the update x += Z y needs no extra
-// V-cycle. The Arnoldi vector is orthogonalised once by classical Gram–Schmidt, its inner products
-// formed in the pass of the matrix product itself; the basis is kept unnormalised (its lengths
+// V-cycle. The Arnoldi vector A z_j comes with z_j from the V-cycle's last sweep (krylov.hpp) and is
+// orthogonalised once by classical Gram–Schmidt; the basis is kept unnormalised (its lengths
 // carried as scalars), which saves a pass over each new vector. The residual is the
 // Givens-rotated estimate, confirmed against the true one before a solve is accepted (else the
 // method restarts from the true residual), which also bounds what a loss of orthogonality could
