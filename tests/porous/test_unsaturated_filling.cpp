@@ -84,6 +84,17 @@ TEST(UnsaturatedFilling, WithoutDensityRelaxationTheLayerStaysCompressed) {
   EXPECT_GT(error, -1.0);
 }
 
+// The PPE's relative tolerance (formulation §8.5: 1e-8 [derived]; docs/validation.md, "The PPE
+// tolerance"). Of the physics tests this filling is the first to fail as the tolerance is loosened:
+// from 7e-6 on a particle is thrown out of the top of the domain, while up to 5e-6 the level stays
+// +0.20 to +0.33 d_0 from the pore level, as at 1e-10. The default must keep a hundredfold margin.
+TEST(UnsaturatedFilling, SettlesAtAHundredTimesTheDefaultPpeTolerance) {
+  const double tolerance = 100.0 * load_case_from_text(filling_case, "test.yaml").isph.ppe.tolerance;
+  char override_text[64];
+  std::snprintf(override_text, sizeof override_text, "isph.ppe.tolerance=%.3g", tolerance);
+  EXPECT_NEAR(filling_level_error({override_text}), 0.0, 0.5);
+}
+
 TEST(UnsaturatedFilling, ConstantVolumeSwitchFillsThePoresAsClearWater) {
   testing_support::SolverRun run(filling_case, {"isph.volume_variation=false"});  // γ = 0.01 as above
   const std::size_t N = fluid_volume(run.particles()).second;
