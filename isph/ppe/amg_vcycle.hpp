@@ -14,9 +14,9 @@
 // are kept apart in the row's order (LowerPart). The split rows multiply by the diagonal's
 // reciprocal: a division in the sweep's chain of dependent rows cost its latency on every row.
 // The Krylov method's product A u of the cycle's result is formed the same way after the last
-// backward sweep: a row read in place needs only its entries before the diagonal.
-// Where BoomerAMG's coarsening stops early it relaxes the coarsest level instead of eliminating, and so does this cycle. On several
-// threads each thread sweeps its own block of rows and reads the other blocks' values from
+// backward sweep: a row read in place needs only its entries before the diagonal. Where
+// BoomerAMG's coarsening stops early it relaxes the coarsest level instead of eliminating, and so
+// does this cycle. On several threads each thread sweeps its own block of rows and reads the other blocks' values from
 // before the sweep — what hypre's "hybrid" Gauss–Seidel (relax types 3 and 4) does across MPI
 // ranks or threads — so the result depends on the thread count but not on the run
 // (docs/performance.md, "Stop 25").

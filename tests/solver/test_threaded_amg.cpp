@@ -132,10 +132,7 @@ TEST_F(OneThread, GmresConvergesThroughRestarts) {
   const std::vector<double> b = smooth_field(A.rows);
   const KrylovMethod::Preconditioner identity = [&](const double *v, double *z, double *Az) {
     std::copy(v, v + A.rows, z);
-    for (int i = 0; i < A.rows; ++i) {
-      Az[i] = 0.0;
-      for (int e = A.row_offsets[i]; e < A.row_offsets[i + 1]; ++e) Az[i] += A.values[e] * z[A.columns[e]];
-    }
+    testing_support::multiply(A, z, Az);
   };
   Gmres gmres;
   std::vector<double> x(A.rows, 0.0);
@@ -305,14 +302,13 @@ TEST(ThreadedAmg, ProductFromTheLastSweepIsTheMatrixProductToRoundOff) {
     cycle.apply(f.data(), plain_u.data());
     omp_set_num_threads(threads);
     EXPECT_EQ(u, plain_u) << team << " threads";
+    std::vector<double> product(A.rows);
+    testing_support::multiply(A, u.data(), product.data());
     double scale = 0.0, difference = 0.0;
     for (int i = 0; i < A.rows; ++i) {
-      double product = 0.0;
-      for (int e = A.row_offsets[i]; e < A.row_offsets[i + 1]; ++e) {
-        product += A.values[e] * u[A.columns[e]];
+      for (int e = A.row_offsets[i]; e < A.row_offsets[i + 1]; ++e)
         scale = std::max(scale, std::abs(A.values[e] * u[A.columns[e]]));
-      }
-      difference = std::max(difference, std::abs(Au[i] - product));
+      difference = std::max(difference, std::abs(Au[i] - product[i]));
     }
     std::printf("  %d threads: max |(A u) - product| = %.1e of max |a_ij u_j|\n", team, difference / scale);
     EXPECT_LE(difference, 1e-12 * scale) << team << " threads";
