@@ -20,7 +20,9 @@ inline int block_begin(int n, int block, int blocks) {
 }
 
 /// Calls body(block, blocks) once per block of n rows, each on a thread of its own; the body may
-/// hold `#pragma omp barrier`s (one block: a team of one, where they are no-ops).
+/// hold `#pragma omp barrier`s (one block: a team of one, where they are no-ops). Call it outside
+/// any parallel region: one block runs on the caller without a region of its own, so its barriers
+/// would bind to an enclosing one and deadlock (docs/performance.md, "Stop 35").
 template <class Body>
 void in_blocks(int n, Body &&body) {
   const int blocks = blocks_for(n);
