@@ -25,6 +25,32 @@ if(ISPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Profile-guided optimisation (docs/performance.md, "The profile-guided build"): scripts/setup builds
+# isph_bench instrumented (generate), runs it on a few shipped cases and builds the tree with that
+# profile (use). The arithmetic is the same (no floating-point option changes): only branch layout,
+# inlining and unrolling follow the measured counts. Paths in the profile are relative to the build
+# directory, so the instrumented tree and the real one may lie in different places.
+set(ISPH_PGO "off" CACHE STRING "Profile-guided optimisation: off, generate or use")
+set_property(CACHE ISPH_PGO PROPERTY STRINGS off generate use)
+set(ISPH_PGO_DIR "" CACHE PATH "The directory the profile is written to (generate) or read from (use)")
+if(ISPH_PGO STREQUAL "generate" OR ISPH_PGO STREQUAL "use")
+  if(NOT ISPH_PGO_DIR)
+    message(FATAL_ERROR "ISPH_PGO=${ISPH_PGO} needs ISPH_PGO_DIR, the profile's directory")
+  endif()
+  if(ISPH_PGO STREQUAL "generate")
+    # Atomic counters: the training runs on two OpenMP threads.
+    add_compile_options(-fprofile-generate=${ISPH_PGO_DIR} -fprofile-update=prefer-atomic
+                        -fprofile-prefix-path=${CMAKE_BINARY_DIR})
+    add_link_options(-fprofile-generate=${ISPH_PGO_DIR})
+  else()
+    # Code the training never ran (other cases' physics, the tests) is optimised as without a profile.
+    add_compile_options(-fprofile-use=${ISPH_PGO_DIR} -fprofile-partial-training -Wno-missing-profile
+                        -fprofile-prefix-path=${CMAKE_BINARY_DIR})
+  endif()
+elseif(NOT ISPH_PGO STREQUAL "off")
+  message(FATAL_ERROR "ISPH_PGO must be off, generate or use, not '${ISPH_PGO}'")
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IsphVersion)
 
