@@ -43,9 +43,11 @@ if(ISPH_PGO STREQUAL "generate" OR ISPH_PGO STREQUAL "use")
                         -fprofile-prefix-path=${CMAKE_BINARY_DIR})
     add_link_options(-fprofile-generate=${ISPH_PGO_DIR})
   else()
-    # Code the training never ran (other cases' physics, the tests) is optimised as without a profile.
+    # Code the training never ran (other cases' physics, the tests) is optimised as without a profile;
+    # a function edited since the training is too, with a warning, not GCC's default error (re-run
+    # scripts/setup to train again).
     add_compile_options(-fprofile-use=${ISPH_PGO_DIR} -fprofile-partial-training -Wno-missing-profile
-                        -fprofile-prefix-path=${CMAKE_BINARY_DIR})
+                        -Wno-error=coverage-mismatch -fprofile-prefix-path=${CMAKE_BINARY_DIR})
   endif()
 elseif(NOT ISPH_PGO STREQUAL "off")
   message(FATAL_ERROR "ISPH_PGO must be off, generate or use, not '${ISPH_PGO}'")
