@@ -12,7 +12,8 @@ from collections import defaultdict
 
 
 def main(path):
-    rows = list(csv.DictReader(open(path, newline="")))
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
     if not rows:
         sys.exit(f"{path}: no rows")
     # A peer's lattice has its own count (9 870 against our 10 011): pair rows by their order of size.
@@ -52,7 +53,8 @@ def main(path):
             ratio = median("isph", "fluid_particle_steps_per_s") / median(p, "fluid_particle_steps_per_s")
             each = [float(ours[k]["fluid_particle_steps_per_s"]) / float(group[p][k]["fluid_particle_steps_per_s"])
                     for k in ours if k in group[p]]
-            line += f" {ratio:.2f} ({min(each):.2f}–{max(each):.2f}) |"
+            spread = f" ({min(each):.2f}–{max(each):.2f})" if each else ""
+            line += f" {ratio:.2f}{spread} |"
         print(line)
 
 
